@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.20)
+project(ooze VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OOZE_BUILD_TESTS "Build the tests" ON)
+option(OOZE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OOZE_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+
+include(GNUInstallDirs)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+set(OOZE_WARNINGS -Wall -Wextra)
+if(OOZE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OOZE_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native OOZE_HAS_MARCH_NATIVE)
+endif()
+
+# The simulation library: standard library only (and Box2D, for bodies).
+file(GLOB OOZE_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
+add_library(ooze_sim ${OOZE_SIM_SOURCES})
+add_library(ooze::ooze_sim ALIAS ooze_sim)
+target_include_directories(ooze_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ooze_sim PUBLIC Threads::Threads)
+target_compile_options(ooze_sim PRIVATE ${OOZE_WARNINGS})
+if(OOZE_HAS_MARCH_NATIVE)
+  target_compile_options(ooze_sim PRIVATE -march=native)
+endif()
+# No -ffast-math or -fassociative-math: with them GCC evaluates a pair's terms
+# differently in the vector body and the scalar tail of a loop, which breaks the
+# exact antisymmetry of the pair passes; momentum then drifts by 1e-4 per step
+# instead of 1e-8 (measured on two colliding blobs).
+set_target_properties(ooze_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Built-in scenes: every scenes/*.json compiled into the binary.
+file(GLOB OOZE_SCENE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.json)
+set(OOZE_BUILTIN_SCENES_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenes_data.cpp)
+add_custom_command(
+  OUTPUT ${OOZE_BUILTIN_SCENES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${OOZE_BUILTIN_SCENES_CPP}
+          -DSCENE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenes
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
+  DEPENDS ${OOZE_SCENE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
+  COMMENT "Embedding built-in scenes")
+
+# Scene files: JSON parsing and strict validation into a WorldConfig.
+file(GLOB OOZE_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
+add_library(ooze_scene ${OOZE_SCENE_SOURCES} ${OOZE_BUILTIN_SCENES_CPP})
+add_library(ooze::ooze_scene ALIAS ooze_scene)
+target_include_directories(ooze_scene PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ooze_scene PUBLIC ooze_sim PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(ooze_scene PRIVATE ${OOZE_WARNINGS})
+set_target_properties(ooze_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line tool.
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+file(GLOB OOZE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(ooze ${OOZE_CLI_SOURCES})
+target_include_directories(ooze PRIVATE ${CLI11_INCLUDE_DIR} src)
+target_link_libraries(ooze PRIVATE ooze_scene ooze_sim nlohmann_json::nlohmann_json)
+target_compile_options(ooze PRIVATE ${OOZE_WARNINGS})
+set_target_properties(ooze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(OOZE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Installation: library, headers, CMake package, binary, scenes.
+install(TARGETS ooze_sim ooze_scene EXPORT oozeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS ooze RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ooze DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${OOZE_SCENE_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/ooze/scenes)
+install(EXPORT oozeTargets NAMESPACE ooze:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ooze)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/oozeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/oozeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ooze)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/oozeConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/oozeConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/oozeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ooze)

@@ -1,0 +1,56 @@
+// A two-component float vector: the only geometry type the public API needs.
+#pragma once
+
+#include <cmath>
+
+namespace ooze {
+
+struct Vec2 {
+  float x = 0.0f;
+  float y = 0.0f;
+};
+
+inline Vec2 operator+(Vec2 a, Vec2 b) {
+  return {a.x + b.x, a.y + b.y};
+}
+inline Vec2 operator-(Vec2 a, Vec2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+inline Vec2 operator-(Vec2 a) {
+  return {-a.x, -a.y};
+}
+inline Vec2 operator*(Vec2 a, float s) {
+  return {a.x * s, a.y * s};
+}
+inline Vec2 operator*(float s, Vec2 a) {
+  return {a.x * s, a.y * s};
+}
+inline Vec2& operator+=(Vec2& a, Vec2 b) {
+  a.x += b.x;
+  a.y += b.y;
+  return a;
+}
+inline Vec2& operator-=(Vec2& a, Vec2 b) {
+  a.x -= b.x;
+  a.y -= b.y;
+  return a;
+}
+inline float dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+inline float cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline float length(Vec2 a) {
+  return std::sqrt(dot(a, a));
+}
+inline Vec2 rotate(Vec2 a, float angle) {
+  const float c = std::cos(angle), s = std::sin(angle);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
+}
+inline Vec2 normalized(Vec2 a) {
+  const float len = length(a);
+  return len > 0.0f ? a * (1.0f / len) : Vec2{0.0f, 0.0f};
+}
+
+}  // namespace ooze

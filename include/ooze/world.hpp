@@ -1,0 +1,146 @@
+// The simulation world: particles of several materials, springs, sources,
+// drains and static obstacles, advanced by the step of Clavet et al. 2005
+// (Algorithm 1) extended to fluids of different densities. See docs/MODEL.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ooze/world_config.hpp"
+
+namespace ooze {
+
+namespace detail {
+struct WorldState;
+}
+
+// The named stages of a substep, in order; timings are kept for each.
+enum class Stage {
+  kEmit,        // sources, drains, lifetimes
+  kGrid,        // counting sort of particles by cell
+  kForces,      // gravity and user forces
+  kViscosity,   // Alg. 5
+  kPredict,     // save previous position, advance
+  kSprings,     // Alg. 4 then Alg. 3
+  kRelaxation,  // Alg. 2
+  kBodies,      // Alg. 6 (rigid bodies)
+  kCollisions,  // walls and static obstacles (6.1, 6.2)
+  kVelocity,    // v = (x - x_prev) / dt, health scan
+  kCount
+};
+const char* stage_name(Stage stage);
+
+// A radial push (strength > 0) or pull (< 0) in m/s^2 at the centre, falling
+// linearly to zero at the radius. Used by the sandbox's mouse.
+struct UserForce {
+  bool active = false;
+  Vec2 center;
+  float radius = 0.2f;
+  float strength = 0.0f;
+};
+
+// Why a run stopped: a NaN or a particle faster than settings.blowup_speed.
+struct Failure {
+  int64_t step = 0;  // the step (1-based) in which it was detected
+  std::string reason;
+  std::vector<uint32_t> particle_ids;  // the first few particles affected
+};
+
+// A clear error for a state file that is not ours, from another version, or damaged.
+class StateFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class World {
+ public:
+  // Throws std::invalid_argument when the configuration is inconsistent.
+  explicit World(const WorldConfig& config);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // Advances one time step (settings().time_step) in substeps. Does nothing once failed().
+  void step();
+
+  // Time and counters.
+  double time() const;
+  int64_t step_count() const;
+  int last_substeps() const;
+
+  // Particles, in the solver's current order (it changes every substep; ids do not).
+  size_t particle_count() const;
+  const float* x() const;
+  const float* y() const;
+  const float* vx() const;
+  const float* vy() const;
+  const uint16_t* material_index() const;
+  const uint32_t* id() const;
+  // Number of springs (each counted once).
+  size_t spring_count() const;
+  // Flat list of springs as (id_a, id_b, rest length) with id_a < id_b, in a fixed order.
+  struct SpringRecord {
+    uint32_t a, b;
+    float rest_length;
+  };
+  std::vector<SpringRecord> springs() const;
+
+  const WorldSettings& settings() const;
+  const std::vector<Material>& materials() const;
+  const std::vector<Obstacle>& obstacles() const;
+  const std::vector<Source>& sources() const;
+  const std::vector<Drain>& drains() const;
+  float cohesion(int a, int b) const;
+  // Particle mass of a material: density * spacing^2, kg per metre of depth.
+  float particle_mass(int material) const;
+  // Rest density of the density kernel (the paper's rho0), for the world's h and spacing.
+  float rest_kernel_density() const;
+  int rest_neighbour_count() const;
+
+  // Live edits (the sandbox, --set at run time). Results stay deterministic.
+  void set_gravity(Vec2 gravity);
+  void set_material(int index, const Material& material);
+  void set_user_force(const UserForce& force);
+  void set_substeps(const SubstepPolicy& policy);
+  void set_particle_cap(int64_t cap);
+  void set_threads(int threads);  // 0 = all hardware threads
+  int threads() const;
+
+  // Adds particles now (respecting the cap); returns how many were added.
+  size_t add_particles(const std::vector<ParticleInit>& particles);
+  // Removes particles within radius of center; returns how many.
+  size_t remove_particles_in_circle(Vec2 center, float radius);
+
+  // Messages the world wants a user to see (the cap reached, ...), each once.
+  std::vector<std::string> take_messages();
+  bool failed() const;
+  const Failure& failure() const;
+
+  // Wall-clock milliseconds spent in each stage, summed since the last reset.
+  std::array<double, static_cast<size_t>(Stage::kCount)> stage_milliseconds() const;
+  int64_t timed_substeps() const;
+  void reset_stage_timings();
+
+  // 64-bit digest of the bits of all positions, velocities, ids and springs.
+  uint64_t state_hash() const;
+
+  // Whole-state binary save and load; a reloaded world continues bit-identically.
+  void save(std::ostream& out) const;
+  static World load(std::istream& in);  // throws StateFileError
+  void save_file(const std::string& path) const;
+  static World load_file(const std::string& path);
+
+  detail::WorldState& state() { return *state_; }
+  const detail::WorldState& state() const { return *state_; }
+
+ private:
+  World();
+  std::unique_ptr<detail::WorldState> state_;
+};
+
+}  // namespace ooze

@@ -1,0 +1,112 @@
+// Plain definition structs from which a World is built. Every default is safe;
+// the scene loader fills these from JSON, tests and the sandbox fill them in code.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ooze/material.hpp"
+#include "ooze/vec2.hpp"
+
+namespace ooze {
+
+// A static obstacle. Segments are stored as thin boxes of the given thickness.
+struct Obstacle {
+  enum class Shape { kBox, kCircle, kSegment };
+  std::string name;
+  Shape shape = Shape::kBox;
+  Vec2 center;                    // box and circle
+  Vec2 half_extents{0.1f, 0.1f};  // box, m
+  float angle = 0.0f;             // box, radians, counter-clockwise
+  float radius = 0.1f;            // circle, m
+  Vec2 a, b;                      // segment end points
+  float thickness = 0.02f;        // segment, m
+  // Per-surface overrides of the material's wet friction and stickiness.
+  std::optional<float> friction;
+  std::optional<float> stickiness;
+};
+
+// Emits particles at a rate, through a nozzle of some width, with random spread.
+struct Source {
+  std::string name;
+  Vec2 position;
+  Vec2 direction{0.0f, -1.0f};  // normalised on use
+  float speed = 2.0f;           // m/s
+  float spread = 0.0f;          // radians, full angle of random jitter
+  float width = 0.1f;           // m, nozzle width across the direction
+  float rate = 500.0f;          // particles per second
+  int material = 0;             // index into WorldConfig::materials
+  int64_t limit = 0;            // total particles to emit, 0 = no limit
+  float lifetime = 0.0f;        // s, 0 = particles live forever
+  float start_time = 0.0f;      // s
+  float stop_time = 0.0f;       // s, 0 = never stops
+};
+
+// Removes every particle that enters its region.
+struct Drain {
+  enum class Shape { kBox, kCircle };
+  std::string name;
+  Shape shape = Shape::kBox;
+  Vec2 center;
+  Vec2 half_extents{0.1f, 0.1f};
+  float radius = 0.1f;
+};
+
+// How a world step is split into substeps.
+struct SubstepPolicy {
+  int fixed = 0;  // > 0: always this many substeps per step
+  int min = 1;    // adaptive: bounds on the count
+  int max = 64;
+  float cfl = 0.4f;  // adaptive: a particle moves at most cfl * h per substep
+};
+
+struct WorldSettings {
+  float width = 3.0f;  // domain [0, width] x [0, height], m
+  float height = 2.0f;
+  Vec2 gravity{0.0f, -9.81f};      // m/s^2
+  float h = 0.06f;                 // interaction radius, m
+  float spacing = 0.02f;           // rest particle spacing, m (h / 3: 28 neighbours)
+  float time_step = 1.0f / 60.0f;  // s per step (a frame)
+  SubstepPolicy substeps;
+  int64_t particle_cap = 1000000;
+  uint64_t seed = 1;
+  float wall_friction = -1.0f;    // < 0: use each material's friction
+  float wall_stickiness = -1.0f;  // < 0: use each material's stickiness
+  float blowup_speed = 100.0f;    // m/s; a faster particle stops the run as a blow-up
+};
+
+struct ParticleInit {
+  Vec2 position;
+  Vec2 velocity;
+  int material = 0;
+};
+
+// Cohesion between two materials, in [0, 1]: 1 mixes freely, 0 keeps them apart
+// (only the attractive part of the pressure is scaled; MODEL.md section 4).
+struct Cohesion {
+  int a = 0, b = 0;
+  float value = 1.0f;
+};
+
+struct WorldConfig {
+  WorldSettings settings;
+  std::vector<Material> materials;
+  std::vector<Cohesion> cohesion;
+  std::vector<Obstacle> obstacles;
+  std::vector<Source> sources;
+  std::vector<Drain> drains;
+  std::vector<ParticleInit> particles;
+  int threads = 0;  // 0 = all hardware threads; never changes results
+};
+
+// Sum of the Clavet density kernel (1 - r/h)^2 over a square lattice of the given
+// spacing, the particle itself excluded: the rest density rho0 of the paper (Alg. 2).
+float lattice_density(float h, float spacing);
+// The same sum for the near-density kernel (1 - r/h)^3.
+float lattice_near_density(float h, float spacing);
+// Neighbours within h on that lattice.
+int lattice_neighbour_count(float h, float spacing);
+
+}  // namespace ooze

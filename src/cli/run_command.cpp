@@ -1,0 +1,215 @@
+// ooze run: a headless simulation with reports, statistics, dumps, save and load.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "cli/run_outputs.hpp"
+#include "ooze/scene.hpp"
+
+namespace ooze::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string scene;
+  double seconds = 5.0;
+  int threads = 0;
+  std::vector<std::string> overrides;
+  std::string report, stats, dump_dir, save, load;
+  double dump_every = 0;
+  bool quiet = false;
+};
+
+// Materials the outputs list: those in use by particles or sources.
+std::vector<int> materials_in_use(const World& world) {
+  std::vector<bool> used(world.materials().size(), false);
+  for (size_t i = 0; i < world.particle_count(); ++i)
+    used[world.material_index()[i]] = true;
+  for (const Source& s : world.sources())
+    used[s.material] = true;
+  std::vector<int> out;
+  for (size_t m = 0; m < used.size(); ++m)
+    if (used[m]) out.push_back(static_cast<int>(m));
+  return out;
+}
+
+// Checks that an output path can be written before any work is done.
+bool writable(const std::string& path, const char* flag) {
+  if (path.empty()) return true;
+  std::ofstream probe(path, std::ios::app);
+  if (probe) return true;
+  std::cerr << "ooze run: " << flag << " " << path << ": cannot open for writing\n";
+  return false;
+}
+
+int run(const RunOptions& o) {
+  if (o.scene.empty() == o.load.empty()) {
+    std::cerr << "ooze run: give either a SCENE or --load FILE\n";
+    return kExitBadInput;
+  }
+  if (!o.load.empty() && !o.overrides.empty()) {
+    std::cerr << "ooze run: --set applies to scene files; it cannot change a --load state\n";
+    return kExitBadInput;
+  }
+  if (!(o.seconds >= 0) || !std::isfinite(o.seconds)) {
+    std::cerr << "ooze run: --seconds must be >= 0, got " << o.seconds << "\n";
+    return kExitBadInput;
+  }
+  if (!o.dump_dir.empty() && !(o.dump_every > 0)) {
+    std::cerr << "ooze run: --dump needs --dump-every S with S > 0\n";
+    return kExitBadInput;
+  }
+  if (o.dump_dir.empty() && o.dump_every > 0) {
+    std::cerr << "ooze run: --dump-every needs --dump DIR\n";
+    return kExitBadInput;
+  }
+  if (o.threads < 0) {
+    std::cerr << "ooze run: --threads must be >= 0 (0 = all cores), got " << o.threads << "\n";
+    return kExitBadInput;
+  }
+
+  std::optional<World> world;
+  std::vector<int> materials;
+  std::string name;
+  if (!o.load.empty()) {
+    try {
+      world.emplace(World::load_file(o.load));
+    } catch (const StateFileError& e) {
+      std::cerr << "ooze run: --load " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    materials = materials_in_use(*world);
+    name = o.load;
+  } else {
+    try {
+      Scene scene = load_scene(o.scene, o.overrides);
+      scene.config.threads = o.threads;
+      world.emplace(scene.config);
+      materials = scene.used_materials;
+      name = scene.name;
+    } catch (const SceneLoadError& e) {
+      for (const SceneIssue& issue : e.issues())
+        std::cerr << issue.format() << "\n";
+      return kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << o.scene << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  world->set_threads(o.threads);
+  if (!writable(o.report, "--report") || !writable(o.stats, "--stats") ||
+      !writable(o.save, "--save"))
+    return kExitBadInput;
+  if (!o.dump_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.dump_dir, ec);
+    if (ec) {
+      std::cerr << "ooze run: --dump " << o.dump_dir << ": " << ec.message() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+  std::unique_ptr<StatsWriter> stats;
+  if (!o.stats.empty()) {
+    stats = std::make_unique<StatsWriter>(o.stats, *world, materials);
+    stats->write_row(*world);
+  }
+  int dump_index = 0;
+  double next_dump = world->time();
+  auto dump_if_due = [&] {
+    if (o.dump_dir.empty()) return;
+    while (world->time() + 1e-9 >= next_dump) {
+      char file[64];
+      std::snprintf(file, sizeof file, "particles_%06d.csv", dump_index++);
+      write_particle_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
+      next_dump += o.dump_every;
+    }
+  };
+
+  if (!o.quiet)
+    std::fprintf(stderr, "ooze run: %s: %zu particles, %d threads, %.2f s of simulated time\n",
+                 name.c_str(), world->particle_count(), world->threads(), o.seconds);
+  Progress progress(o.seconds, o.quiet);
+  const double end_time = world->time() + o.seconds;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    dump_if_due();
+    // Steps until the end time is reached (within half a step).
+    while (world->time() + 0.5 * world->settings().time_step < end_time) {
+      world->step();
+      for (const std::string& m : world->take_messages())
+        std::cerr << "\nooze run: note: " << m << "\n";
+      if (world->failed()) break;
+      if (stats) stats->write_row(*world);
+      dump_if_due();
+      progress.update(*world);
+    }
+    progress.update(*world, true);
+    progress.finish();
+  } catch (const std::exception& e) {
+    std::cerr << "ooze run: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  RunSummary summary;
+  summary.wall_seconds = wall;
+  summary.threads = world->threads();
+  try {
+    if (!o.report.empty()) write_report(o.report, *world, materials, summary);
+    if (!o.save.empty() && !world->failed()) world->save_file(o.save);
+  } catch (const std::exception& e) {
+    std::cerr << "ooze run: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+
+  const WorldStats st = compute_stats(*world, materials);
+  if (world->failed()) {
+    const Failure& f = world->failure();
+    std::cerr << "ooze run: FAILED in step " << f.step << " (t = " << world->time()
+              << " s): " << f.reason << "; particles:";
+    for (uint32_t id : f.particle_ids)
+      std::cerr << " " << id;
+    std::cerr << (o.report.empty() ? "" : "; report written to " + o.report) << "\n";
+    return kExitRunFailed;
+  }
+  if (!o.quiet) {
+    std::printf("steps %lld, simulated %.3f s in %.2f s wall (%.2fx real time), %d threads\n",
+                static_cast<long long>(world->step_count()), world->time(), wall,
+                wall > 0 ? o.seconds / wall : 0.0, world->threads());
+    std::printf("particles %zu, springs %zu, substeps %d, max speed %.3f m/s\n", st.particles,
+                world->spring_count(), world->last_substeps(), st.max_speed);
+    std::printf("density error mean %.4f max %.4f, nan %zu, outside %zu\n", st.density_error_mean,
+                st.density_error_max, st.nan_count, st.outside_count);
+    std::printf("state hash %s\n", hex_hash(world->state_hash()).c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_run_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("run", "Run a scene headless and report on it");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("scene", o->scene, "Scene file or built-in scene name (see 'ooze scenes')");
+  cmd->add_option("--seconds", o->seconds, "Simulated seconds to run (default 5)");
+  cmd->add_option("--threads", o->threads, "Worker threads, 0 = all cores (results do not change)");
+  cmd->add_option("--set", o->overrides, "Override a scene value by JSON path: KEY=VALUE");
+  cmd->add_option("--report", o->report, "Write a JSON report to FILE at the end");
+  cmd->add_option("--stats", o->stats, "Write per-frame CSV statistics to FILE");
+  cmd->add_option("--dump", o->dump_dir, "Write particle CSV snapshots into DIR");
+  cmd->add_option("--dump-every", o->dump_every, "Simulated seconds between snapshots");
+  cmd->add_option("--save", o->save, "Save the whole state to FILE at the end");
+  cmd->add_option("--load", o->load, "Continue from a state saved with --save");
+  cmd->add_flag("--quiet", o->quiet, "No progress and no summary");
+  return [o] { return run(*o); };
+}
+
+}  // namespace ooze::cli

@@ -1,0 +1,143 @@
+#include "cli/run_outputs.hpp"
+
+#include <unistd.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace ooze::cli {
+
+std::string hex_hash(uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016" PRIx64, hash);
+  return text;
+}
+
+namespace {
+nlohmann::json vec(Vec2 v) {
+  return nlohmann::json::array({v.x, v.y});
+}
+}  // namespace
+
+void write_report(const std::string& path, const World& world, const std::vector<int>& materials,
+                  const RunSummary& summary) {
+  const WorldStats st = compute_stats(world, materials);
+  nlohmann::json r;
+  r["steps"] = world.step_count();
+  r["sim_time"] = world.time();
+  r["wall_seconds"] = summary.wall_seconds;
+  r["threads"] = summary.threads;
+  r["particles"] = st.particles;
+  r["springs"] = world.spring_count();
+  r["substeps_last_step"] = world.last_substeps();
+  r["state_hash"] = hex_hash(world.state_hash());
+  r["nan_count"] = st.nan_count;
+  r["outside_count"] = st.outside_count;
+  r["max_speed"] = st.max_speed;
+  r["kinetic_energy"] = st.kinetic_energy;
+  r["density_error"] = {{"mean", st.density_error_mean},
+                        {"max", st.density_error_max},
+                        {"samples", st.density_samples}};
+  nlohmann::json mats = nlohmann::json::array();
+  for (const MaterialStats& m : st.materials)
+    mats.push_back({{"name", m.name},
+                    {"density", m.density},
+                    {"count", m.count},
+                    {"center_of_mass", vec(m.center_of_mass)},
+                    {"min", vec(m.min)},
+                    {"max", vec(m.max)}});
+  r["materials"] = mats;
+  r["bodies"] = nlohmann::json::array();
+  if (world.failed()) {
+    const Failure& f = world.failure();
+    r["failure"] = {{"step", f.step}, {"reason", f.reason}, {"particle_ids", f.particle_ids}};
+  } else {
+    r["failure"] = nullptr;
+  }
+  std::ofstream out(path);
+  out << r.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write report " + path);
+}
+
+StatsWriter::StatsWriter(const std::string& path, const World& world,
+                         const std::vector<int>& materials)
+    : out_(path), materials_(materials) {
+  out_ << "time,particles,kinetic_energy,max_speed,mean_density_error";
+  for (int m : materials_) {
+    const std::string& n = world.materials()[m].name;
+    for (const char* col : {"count", "com_x", "com_y", "min_x", "max_x", "min_y", "max_y"})
+      out_ << "," << n << "." << col;
+  }
+  out_ << "\n";
+}
+
+void StatsWriter::write_row(const World& world) {
+  const WorldStats st = compute_stats(world, materials_);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.6f,%zu,%.9g,%.6g,%.6g", world.time(), st.particles,
+                st.kinetic_energy, st.max_speed, st.density_error_mean);
+  out_ << buf;
+  for (const MaterialStats& m : st.materials) {
+    std::snprintf(buf, sizeof buf, ",%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", m.count,
+                  m.center_of_mass.x, m.center_of_mass.y, m.min.x, m.max.x, m.min.y, m.max.y);
+    out_ << buf;
+  }
+  out_ << "\n";
+}
+
+void write_particle_dump(const std::string& path, const World& world) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  const std::vector<float> rho = kernel_densities(world);
+  const float rho0 = world.rest_kernel_density();
+  out << "id,material,x,y,vx,vy,density\n";
+  char buf[256];
+  for (size_t i = 0; i < world.particle_count(); ++i) {
+    const int m = world.material_index()[i];
+    // density in kg/m^3: the material's rest density scaled by rho / rho0.
+    std::snprintf(buf, sizeof buf, "%u,%s,%.7g,%.7g,%.7g,%.7g,%.6g\n", world.id()[i],
+                  world.materials()[m].name.c_str(), world.x()[i], world.y()[i], world.vx()[i],
+                  world.vy()[i], world.materials()[m].density * rho[i] / rho0);
+    out << buf;
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+Progress::Progress(double sim_seconds, bool quiet)
+    : total_(sim_seconds), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
+void Progress::update(const World& world, bool force) {
+  if (quiet_) return;
+  if (steps_at_start_ < 0) steps_at_start_ = world.step_count();
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double done = total_ > 0 ? std::min(1.0, world.time() / total_) : 1.0;
+  const double steps_per_s = elapsed > 0 ? (world.step_count() - steps_at_start_) / elapsed : 0;
+  const double eta = done > 0 ? elapsed * (1 - done) / done : 0;
+  if (tty_) {
+    if (!force && std::chrono::duration<double>(now - last_).count() < 0.1) return;
+    last_ = now;
+    const int width = 30, filled = static_cast<int>(done * width);
+    std::fprintf(
+        stderr, "\r[%.*s%*s] %6.2f/%.2f s  %zu particles  %5.1f steps/s  %d substeps  ETA %4.0f s ",
+        filled, "##############################", width - filled, "", world.time(), total_,
+        world.particle_count(), steps_per_s, world.last_substeps(), eta);
+    std::fflush(stderr);
+    return;
+  }
+  const int decile = static_cast<int>(done * 10);
+  if (decile == last_decile_ && !force) return;
+  last_decile_ = decile;
+  std::fprintf(stderr,
+               "progress: %3d%%  sim %.2f/%.2f s  %zu particles  %.1f steps/s  ETA %.0f s\n",
+               decile * 10, world.time(), total_, world.particle_count(), steps_per_s, eta);
+}
+
+void Progress::finish() {
+  if (!quiet_ && tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace ooze::cli

@@ -1,0 +1,56 @@
+// What `ooze run` writes: the JSON report, the per-frame CSV statistics, the
+// particle CSV snapshots, and the progress display.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ooze/stats.hpp"
+#include "ooze/world.hpp"
+
+namespace ooze::cli {
+
+std::string hex_hash(uint64_t hash);
+
+// --report FILE.json
+struct RunSummary {
+  double wall_seconds = 0;
+  int threads = 1;
+};
+void write_report(const std::string& path, const World& world, const std::vector<int>& materials,
+                  const RunSummary& summary);
+
+// --stats FILE.csv: a header, then one row per frame.
+class StatsWriter {
+ public:
+  StatsWriter(const std::string& path, const World& world, const std::vector<int>& materials);
+  void write_row(const World& world);
+  bool ok() const { return static_cast<bool>(out_); }
+
+ private:
+  std::ofstream out_;
+  std::vector<int> materials_;
+};
+
+// --dump DIR: DIR/particles_NNNNNN.csv with id,material,x,y,vx,vy,density.
+void write_particle_dump(const std::string& path, const World& world);
+
+// A progress bar on a terminal, plain lines otherwise.
+class Progress {
+ public:
+  Progress(double sim_seconds, bool quiet);
+  void update(const World& world, bool force = false);
+  void finish();
+
+ private:
+  double total_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+  int last_decile_ = -1;
+  int64_t steps_at_start_ = -1;
+};
+
+}  // namespace ooze::cli

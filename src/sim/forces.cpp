@@ -1,0 +1,107 @@
+// Stages that touch one particle at a time: body forces (Alg. 1 line 3),
+// prediction (Alg. 1 lines 8-10) and the velocity update (Alg. 1 line 20).
+#include <cmath>
+
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+namespace {
+constexpr size_t kGrain = 4096;
+}
+
+void apply_forces(WorldState& s, float dt) {
+  const Vec2 g = s.settings.gravity;
+  const UserForce force = s.user_force;
+  float* vx = s.p.vx.data();
+  float* vy = s.p.vy.data();
+  const float* x = s.p.x.data();
+  const float* y = s.p.y.data();
+  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      // v_i += dt g
+      vx[i] += dt * g.x;
+      vy[i] += dt * g.y;
+    }
+    if (!force.active || force.radius <= 0) return;
+    // A radial push or pull, falling linearly to zero at the radius.
+    for (size_t i = begin; i < end; ++i) {
+      const float dx = x[i] - force.center.x, dy = y[i] - force.center.y;
+      const float r = std::sqrt(dx * dx + dy * dy);
+      if (r >= force.radius || r <= 0) continue;
+      const float a = dt * force.strength * (1.0f - r / force.radius) / r;
+      vx[i] += a * dx;
+      vy[i] += a * dy;
+    }
+  });
+}
+
+void predict_positions(WorldState& s, float dt) {
+  Particles& p = s.p;
+  s.corr_x.assign(s.n(), 0.0f);
+  s.corr_y.assign(s.n(), 0.0f);
+  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      // x_prev = x; x += dt v
+      p.px[i] = p.x[i];
+      p.py[i] = p.y[i];
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * p.vy[i];
+    }
+  });
+}
+
+void apply_displacements(WorldState& s) {
+  Particles& p = s.p;
+  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      p.x[i] += s.disp_x[i];
+      p.y[i] += s.disp_y[i];
+      s.corr_x[i] += s.disp_x[i];
+      s.corr_y[i] += s.disp_y[i];
+    }
+  });
+}
+
+bool update_velocities(WorldState& s, float dt) {
+  Particles& p = s.p;
+  const float inv_dt = 1.0f / dt;
+  const float limit2 = s.settings.blowup_speed * s.settings.blowup_speed;
+  // Each chunk records its first bad particle; chunks are combined in order.
+  const size_t chunks = ThreadPool::chunk_count(0, s.n(), kGrain);
+  std::vector<uint32_t> first_bad(chunks, kNoIndex);
+  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+    uint32_t bad = kNoIndex;
+    for (size_t i = begin; i < end; ++i) {
+      // v = (x - x_prev) / dt, computed as v + corrections / dt (apply_displacements)
+      const float vx = p.vx[i] + s.corr_x[i] * inv_dt;
+      const float vy = p.vy[i] + s.corr_y[i] * inv_dt;
+      p.vx[i] = vx;
+      p.vy[i] = vy;
+      const float v2 = vx * vx + vy * vy;
+      // !(v2 <= limit2) also catches NaN.
+      if (!(v2 <= limit2) && bad == kNoIndex) bad = static_cast<uint32_t>(i);
+    }
+    first_bad[begin / kGrain] = bad;
+  });
+  bool healthy = true;
+  for (uint32_t bad : first_bad)
+    healthy = healthy && bad == kNoIndex;
+  if (healthy) return true;
+  s.failure.particle_ids.clear();
+  bool any_nan = false;
+  for (size_t i = 0; i < s.n() && s.failure.particle_ids.size() < 8; ++i) {
+    const float v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    const bool nan = !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(v2);
+    if (nan || !(v2 <= limit2)) {
+      s.failure.particle_ids.push_back(p.id[i]);
+      any_nan = any_nan || nan;
+    }
+  }
+  s.failure.reason = any_nan ? "NaN or infinite particle state"
+                             : "blow-up: particle speed above blowup_speed " +
+                                   std::to_string(s.settings.blowup_speed) + " m/s";
+  return false;
+}
+
+}  // namespace ooze::detail

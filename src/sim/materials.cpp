@@ -1,0 +1,145 @@
+// The built-in materials and the lattice sums that give the rest densities.
+//
+// The values were tuned in the sandbox scenes (h = 0.05 m, spacing 0.02 m,
+// 60 steps/s) so that each material looks like its name; because every
+// parameter is in SI units (see material.hpp) they carry over to other h.
+#include <cmath>
+
+#include "ooze/material.hpp"
+#include "ooze/world_config.hpp"
+
+namespace ooze {
+
+namespace {
+
+Material make_water() {
+  Material m;
+  m.name = "water";
+  m.color = {0.15f, 0.45f, 0.95f};
+  return m;
+}
+
+Material make_oil() {
+  Material m;
+  m.name = "oil";
+  m.color = {0.95f, 0.75f, 0.15f};
+  // Lighter than real oils (about 900): a fluid at rest here holds a small yield
+  // stress, and at 700 or more water dropped on oil stays trapped above a film of it.
+  m.density = 600.0f;
+  m.viscosity_linear = 0.003f;
+  return m;
+}
+
+Material make_mercury() {
+  Material m;
+  m.name = "mercury";
+  m.color = {0.72f, 0.74f, 0.78f};
+  m.density = 13600.0f;
+  m.viscosity_linear = 0.0002f;
+  m.friction = 0.02f;
+  return m;
+}
+
+Material make_honey() {
+  Material m;
+  m.name = "honey";
+  m.color = {0.85f, 0.50f, 0.05f};
+  m.density = 1400.0f;
+  m.viscosity_linear = 1.0f;
+  m.viscosity_quadratic = 0.5f;
+  m.friction = 0.6f;
+  m.stickiness = 2000.0f;
+  return m;
+}
+
+Material make_slime() {
+  Material m;
+  m.name = "slime";
+  m.color = {0.35f, 0.85f, 0.25f};
+  m.density = 1100.0f;
+  m.viscosity_linear = 0.01f;
+  m.viscosity_quadratic = 0.2f;
+  m.springs = SpringMode::kPlastic;
+  m.spring_stiffness = 1500.0f;
+  m.yield_stretch = 0.1f;
+  m.yield_compress = 0.1f;
+  m.plasticity_stretch = 4.0f;
+  m.plasticity_compress = 4.0f;
+  m.friction = 0.4f;
+  m.stickiness = 1000.0f;
+  return m;
+}
+
+Material make_jelly() {
+  Material m;
+  m.name = "jelly";
+  m.color = {0.95f, 0.25f, 0.45f};
+  m.density = 1050.0f;
+  m.viscosity_linear = 0.01f;
+  m.viscosity_quadratic = 0.2f;
+  m.springs = SpringMode::kElastic;
+  m.spring_stiffness = 40000.0f;
+  m.tear_ratio = 0.0f;
+  m.friction = 0.3f;
+  return m;
+}
+
+Material make_clay() {
+  Material m;
+  m.name = "clay";
+  m.color = {0.70f, 0.42f, 0.28f};
+  m.density = 1800.0f;
+  m.viscosity_linear = 0.02f;
+  m.viscosity_quadratic = 0.5f;
+  m.springs = SpringMode::kPlastic;
+  m.spring_stiffness = 8000.0f;
+  m.yield_stretch = 0.04f;
+  m.yield_compress = 0.04f;
+  m.plasticity_stretch = 30.0f;
+  m.plasticity_compress = 30.0f;
+  m.friction = 0.8f;
+  return m;
+}
+
+// Sums f(r / h) over the points of a square lattice of the given spacing within h.
+template <class F>
+float lattice_sum(float h, float spacing, F f) {
+  const int reach = static_cast<int>(std::ceil(h / spacing));
+  double sum = 0;
+  for (int j = -reach; j <= reach; ++j)
+    for (int i = -reach; i <= reach; ++i) {
+      if (i == 0 && j == 0) continue;
+      const double r = spacing * std::sqrt(static_cast<double>(i * i + j * j));
+      if (r < h) sum += f(1.0 - r / h);
+    }
+  return static_cast<float>(sum);
+}
+
+}  // namespace
+
+const std::vector<Material>& builtin_materials() {
+  static const std::vector<Material> materials = {make_water(), make_oil(),   make_mercury(),
+                                                  make_honey(), make_slime(), make_jelly(),
+                                                  make_clay()};
+  return materials;
+}
+
+const Material* find_builtin_material(const std::string& name) {
+  for (const Material& m : builtin_materials())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+float lattice_density(float h, float spacing) {
+  return lattice_sum(h, spacing, [](double a) { return a * a; });
+}
+
+float lattice_near_density(float h, float spacing) {
+  return lattice_sum(h, spacing, [](double a) { return a * a * a; });
+}
+
+int lattice_neighbour_count(float h, float spacing) {
+  return static_cast<int>(lattice_sum(h, spacing, [](double) { return 1.0; }) + 0.5f);
+}
+
+}  // namespace ooze

@@ -1,0 +1,61 @@
+// Uniform grid of cell size h for the neighbour search (paper section 7.1).
+//
+// Particles are counting-sorted by cell (row-major), so the particles of a cell
+// are contiguous and the three cells of a row of the 3x3 neighbourhood form one
+// contiguous index range: a neighbour loop is three linear scans.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace ooze::detail {
+
+class NeighbourGrid {
+ public:
+  void configure(float width, float height, float cell_size);
+
+  uint32_t cell_of(float x, float y) const {
+    const int cx = std::clamp(static_cast<int>(x * inv_cell_), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>(y * inv_cell_), 0, ny_ - 1);
+    return static_cast<uint32_t>(cy * nx_ + cx);
+  }
+
+  // Computes each particle's cell and the stable order that sorts them by cell
+  // (order[new] = old). After the caller permutes its arrays with it, the grid
+  // describes the sorted particles.
+  void sort(const float* x, const float* y, size_t n, std::vector<uint32_t>& order);
+
+  // Calls fn(begin, end) for the (up to) three contiguous particle ranges
+  // covering the 3x3 cells around cell.
+  template <class Fn>
+  void for_each_neighbour_range(uint32_t cell, Fn&& fn) const {
+    const int cx = static_cast<int>(cell) % nx_;
+    const int cy = static_cast<int>(cell) / nx_;
+    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+    for (int row = std::max(cy - 1, 0); row <= std::min(cy + 1, ny_ - 1); ++row) {
+      const uint32_t begin = cell_start_[row * nx_ + x0];
+      const uint32_t end = cell_start_[row * nx_ + x1 + 1];
+      if (begin < end) fn(begin, end);
+    }
+  }
+
+  uint32_t particle_cell(size_t sorted_index) const { return particle_cell_[sorted_index]; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  float cell_size() const { return cell_size_; }
+  size_t cell_count() const { return static_cast<size_t>(nx_) * ny_; }
+  uint32_t cell_begin(size_t cell) const { return cell_start_[cell]; }
+  uint32_t cell_end(size_t cell) const { return cell_start_[cell + 1]; }
+
+ private:
+  int nx_ = 1, ny_ = 1;
+  float cell_size_ = 1.0f, inv_cell_ = 1.0f;
+  std::vector<uint32_t> cell_start_;     // cell_count + 1 offsets into the sorted particles
+  std::vector<uint32_t> particle_cell_;  // cell of each sorted particle
+  std::vector<uint32_t> unsorted_cell_;  // scratch: cell of each particle before sorting
+  std::vector<uint32_t> cursor_;         // scratch: next free slot of each cell
+  std::vector<uint32_t>& scratch_cursor() { return cursor_; }
+};
+
+}  // namespace ooze::detail

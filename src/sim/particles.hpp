@@ -1,0 +1,44 @@
+// Structure-of-arrays particle store. Hot arrays are contiguous and reordered
+// by cell every substep (DESIGN.md 3); ids are stable across reorders.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace ooze::detail {
+using std::size_t;
+
+inline constexpr uint32_t kNoIndex = std::numeric_limits<uint32_t>::max();
+
+struct Particles {
+  std::vector<float> x, y;    // position, m
+  std::vector<float> vx, vy;  // velocity, m/s
+  std::vector<float> px, py;  // position at the start of the substep (x_prev)
+  std::vector<uint16_t> material;
+  std::vector<uint32_t> id;
+  std::vector<float> life;       // seconds left to live; infinity = forever
+  std::vector<uint8_t> newborn;  // 1 until its elastic springs are made
+
+  size_t size() const { return x.size(); }
+  void resize(size_t n);
+  void reserve(size_t n);
+  void push_back(float x0, float y0, float vx0, float vy0, uint16_t mat, uint32_t pid, float life0);
+  // Keeps the particles whose keep[i] != 0, in order.
+  void compact(const std::vector<uint8_t>& keep);
+  // Reorders every array: new[i] = old[order[i]], using scratch storage.
+  void permute(const std::vector<uint32_t>& order, Particles& scratch);
+};
+
+// Springs in compressed rows: particle i's springs are partner ids and rest
+// lengths at [offset[i], offset[i+1]). Each spring is stored at both ends, with
+// identical rest lengths, so every pass can gather per particle.
+struct Springs {
+  std::vector<uint32_t> offset{0};
+  std::vector<uint32_t> partner;  // stable id of the other particle
+  std::vector<float> rest;        // rest length L, m
+  size_t stored() const { return partner.size(); }
+};
+
+}  // namespace ooze::detail

@@ -1,0 +1,112 @@
+// Sources emit particles; drains, lifetimes and the particle cap take them away
+// or hold them back. Runs at the start of every substep (Alg. 1, extended).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+namespace {
+
+bool inside_drain(const Drain& d, float x, float y) {
+  if (d.shape == Drain::Shape::kCircle) {
+    const float dx = x - d.center.x, dy = y - d.center.y;
+    return dx * dx + dy * dy <= d.radius * d.radius;
+  }
+  return std::fabs(x - d.center.x) <= d.half_extents.x &&
+         std::fabs(y - d.center.y) <= d.half_extents.y;
+}
+
+void emit(WorldState& s, float dt) {
+  const double t = s.time;
+  const float spacing = s.settings.spacing;
+  for (size_t k = 0; k < s.sources.size(); ++k) {
+    const Source& src = s.sources[k];
+    SourceState& st = s.source_state[k];
+    if (t < src.start_time || (src.stop_time > 0 && t >= src.stop_time)) continue;
+    if (src.limit > 0 && st.emitted >= src.limit) continue;
+    st.accumulator += static_cast<double>(src.rate) * dt;
+    int64_t count = static_cast<int64_t>(std::floor(st.accumulator));
+    st.accumulator -= static_cast<double>(count);
+    if (src.limit > 0) count = std::min(count, src.limit - st.emitted);
+    const int64_t room = s.settings.particle_cap - static_cast<int64_t>(s.n());
+    if (count > room) {
+      count = std::max<int64_t>(room, 0);
+      if (!s.cap_reported) {
+        s.cap_reported = true;
+        s.messages.push_back("particle cap of " + std::to_string(s.settings.particle_cap) +
+                             " reached: sources stop emitting");
+      }
+    }
+    const Vec2 dir = normalized(src.direction);
+    const Vec2 across{-dir.y, dir.x};
+    const int lanes = std::max(1, static_cast<int>(std::lround(src.width / spacing)));
+    for (int64_t e = 0; e < count; ++e) {
+      // Lanes across the nozzle in turn, spread along the jet by the time within
+      // the substep at which each particle is due, plus a small jitter.
+      const int lane = static_cast<int>(st.emitted % lanes);
+      const float lateral = (lanes == 1 ? 0.0f : ((lane + 0.5f) / lanes - 0.5f) * src.width) +
+                            (random_unit(s.rng) - 0.5f) * 0.1f * spacing;
+      const float along =
+          src.speed * dt * (static_cast<float>(e) + 0.5f) / static_cast<float>(count);
+      const float angle = (random_unit(s.rng) - 0.5f) * src.spread;
+      const Vec2 v = rotate(dir, angle) * src.speed;
+      const Vec2 pos = src.position + across * lateral + dir * along;
+      const float life = src.lifetime > 0 ? src.lifetime : std::numeric_limits<float>::infinity();
+      s.p.push_back(pos.x, pos.y, v.x, v.y, static_cast<uint16_t>(src.material), s.next_id++, life);
+      ++st.emitted;
+    }
+  }
+}
+
+}  // namespace
+
+void emit_and_remove(WorldState& s, float dt) {
+  emit(s, dt);
+  const size_t n = s.n();
+  // New particles start with no springs.
+  s.springs.offset.resize(n + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
+  if (s.drains.empty()) {
+    // Only lifetimes can remove particles.
+    bool any_mortal = false;
+    for (const Source& src : s.sources)
+      any_mortal = any_mortal || src.lifetime > 0;
+    if (!any_mortal) return;
+  }
+  s.keep.assign(n, 1);
+  size_t removed = 0;
+  for (size_t i = 0; i < n; ++i) {
+    s.p.life[i] -= dt;
+    bool gone = s.p.life[i] <= 0;
+    for (const Drain& d : s.drains)
+      gone = gone || inside_drain(d, s.p.x[i], s.p.y[i]);
+    if (gone) {
+      s.keep[i] = 0;
+      ++removed;
+    }
+  }
+  if (removed == 0) return;
+  // Drop the removed particles' spring rows; springs pointing at them are
+  // dropped by the next adjustment, which finds no index for their ids.
+  Springs& sp = s.springs;
+  if (sp.stored() > 0) {
+    Springs& next = s.springs_scratch;
+    next.offset.assign(1, 0);
+    next.partner.clear();
+    next.rest.clear();
+    for (size_t i = 0; i < n; ++i) {
+      if (!s.keep[i]) continue;
+      for (uint32_t k = sp.offset[i]; k < sp.offset[i + 1]; ++k) {
+        next.partner.push_back(sp.partner[k]);
+        next.rest.push_back(sp.rest[k]);
+      }
+      next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
+    }
+    std::swap(sp, next);
+  }
+  s.p.compact(s.keep);
+}
+
+}  // namespace ooze::detail

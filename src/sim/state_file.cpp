@@ -1,0 +1,317 @@
+// Binary save and load of a whole World.
+//
+// Layout: the 8-byte magic "OOZESTAT", a little-endian u32 format version, a
+// u64 payload size, the payload, and a 64-bit FNV-1a checksum of the payload.
+// One function, serialize(), lists every saved field for both directions, so
+// the writer and the reader cannot drift apart.
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <type_traits>
+
+#include "world_state.hpp"
+
+namespace ooze {
+
+namespace {
+
+constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
+constexpr uint32_t kVersion = 1;
+constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
+
+uint64_t fnv1a(const std::string& data) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : data) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  static constexpr bool kReading = false;
+  template <class T>
+  void scalar(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void string(std::string& v) {
+    uint64_t n = v.size();
+    scalar(n);
+    out_.append(v);
+  }
+  template <class T>
+  void array(std::vector<T>& v) {
+    uint64_t n = v.size();
+    scalar(n);
+    if (n) out_.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+  }
+  template <class T>
+  void count(std::vector<T>& v) {
+    uint64_t n = v.size();
+    scalar(n);
+  }
+  std::string& data() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  static constexpr bool kReading = true;
+  explicit Reader(const std::string& data) : data_(data) {}
+  template <class T>
+  void scalar(T& v) {
+    need(sizeof v);
+    std::memcpy(&v, data_.data() + at_, sizeof v);
+    at_ += sizeof v;
+  }
+  void string(std::string& v) {
+    uint64_t n = 0;
+    scalar(n);
+    need(n);
+    v.assign(data_.data() + at_, n);
+    at_ += n;
+  }
+  template <class T>
+  void array(std::vector<T>& v) {
+    uint64_t n = 0;
+    scalar(n);
+    if (n > (data_.size() - at_) / sizeof(T))
+      throw StateFileError("damaged state file (array size)");
+    v.resize(n);
+    if (n) std::memcpy(v.data(), data_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+  }
+  template <class T>
+  void count(std::vector<T>& v) {
+    uint64_t n = 0;
+    scalar(n);
+    if (n > 1u << 20) throw StateFileError("damaged state file (count)");
+    v.resize(n);
+  }
+  bool at_end() const { return at_ == data_.size(); }
+
+ private:
+  void need(uint64_t n) const {
+    if (n > data_.size() - at_) throw StateFileError("damaged state file (truncated payload)");
+  }
+  const std::string& data_;
+  size_t at_ = 0;
+};
+
+template <class A, class T>
+void optional_float(A& ar, std::optional<T>& v) {
+  uint8_t has = v.has_value();
+  ar.scalar(has);
+  T value = v.value_or(T{});
+  ar.scalar(value);
+  if constexpr (A::kReading) v = has ? std::optional<T>(value) : std::nullopt;
+}
+
+template <class A>
+void serialize(A& ar, Material& m) {
+  ar.string(m.name);
+  ar.scalar(m.color);
+  ar.scalar(m.density);
+  ar.scalar(m.stiffness);
+  ar.scalar(m.near_stiffness);
+  ar.scalar(m.viscosity_linear);
+  ar.scalar(m.viscosity_quadratic);
+  ar.scalar(m.springs);
+  ar.scalar(m.spring_stiffness);
+  ar.scalar(m.yield_stretch);
+  ar.scalar(m.yield_compress);
+  ar.scalar(m.plasticity_stretch);
+  ar.scalar(m.plasticity_compress);
+  ar.scalar(m.tear_ratio);
+  ar.scalar(m.friction);
+  ar.scalar(m.stickiness);
+  ar.scalar(m.stick_distance);
+  ar.scalar(m.surface_tension);
+}
+
+template <class A>
+void serialize(A& ar, Obstacle& o) {
+  ar.string(o.name);
+  ar.scalar(o.shape);
+  ar.scalar(o.center);
+  ar.scalar(o.half_extents);
+  ar.scalar(o.angle);
+  ar.scalar(o.radius);
+  ar.scalar(o.a);
+  ar.scalar(o.b);
+  ar.scalar(o.thickness);
+  optional_float(ar, o.friction);
+  optional_float(ar, o.stickiness);
+}
+
+template <class A>
+void serialize(A& ar, Source& src) {
+  ar.string(src.name);
+  ar.scalar(src.position);
+  ar.scalar(src.direction);
+  ar.scalar(src.speed);
+  ar.scalar(src.spread);
+  ar.scalar(src.width);
+  ar.scalar(src.rate);
+  ar.scalar(src.material);
+  ar.scalar(src.limit);
+  ar.scalar(src.lifetime);
+  ar.scalar(src.start_time);
+  ar.scalar(src.stop_time);
+}
+
+template <class A>
+void serialize(A& ar, Drain& d) {
+  ar.string(d.name);
+  ar.scalar(d.shape);
+  ar.scalar(d.center);
+  ar.scalar(d.half_extents);
+  ar.scalar(d.radius);
+}
+
+template <class A>
+void serialize(A& ar, detail::WorldState& s) {
+  WorldSettings& set = s.settings;
+  ar.scalar(set.width);
+  ar.scalar(set.height);
+  ar.scalar(set.gravity);
+  ar.scalar(set.h);
+  ar.scalar(set.spacing);
+  ar.scalar(set.time_step);
+  ar.scalar(set.substeps);
+  ar.scalar(set.particle_cap);
+  ar.scalar(set.seed);
+  ar.scalar(set.wall_friction);
+  ar.scalar(set.wall_stickiness);
+  ar.scalar(set.blowup_speed);
+  ar.count(s.materials);
+  for (Material& m : s.materials)
+    serialize(ar, m);
+  ar.array(s.cohesion);
+  ar.count(s.obstacles);
+  for (Obstacle& o : s.obstacles)
+    serialize(ar, o);
+  ar.count(s.sources);
+  for (Source& src : s.sources)
+    serialize(ar, src);
+  ar.array(s.source_state);
+  ar.count(s.drains);
+  for (Drain& d : s.drains)
+    serialize(ar, d);
+  ar.scalar(s.next_id);
+  ar.scalar(s.time);
+  ar.scalar(s.steps);
+  ar.scalar(s.last_substeps);
+  ar.scalar(s.rng);
+  ar.scalar(s.cap_reported);
+  detail::Particles& p = s.p;
+  ar.array(p.x);
+  ar.array(p.y);
+  ar.array(p.vx);
+  ar.array(p.vy);
+  ar.array(p.px);
+  ar.array(p.py);
+  ar.array(p.material);
+  ar.array(p.id);
+  ar.array(p.life);
+  ar.array(p.newborn);
+  ar.array(s.springs.offset);
+  ar.array(s.springs.partner);
+  ar.array(s.springs.rest);
+}
+
+// Everything a loaded state must satisfy before a World may use it.
+void check_consistency(const detail::WorldState& s) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw StateFileError(std::string("inconsistent state file: ") + what);
+  };
+  const size_t n = s.p.x.size();
+  const detail::Particles& p = s.p;
+  need(p.y.size() == n && p.vx.size() == n && p.vy.size() == n && p.px.size() == n &&
+           p.py.size() == n && p.material.size() == n && p.id.size() == n && p.life.size() == n &&
+           p.newborn.size() == n,
+       "particle arrays differ in length");
+  need(!s.materials.empty(), "no materials");
+  need(s.settings.h > 0 && s.settings.spacing > 0 && s.settings.spacing < s.settings.h &&
+           s.settings.time_step > 0 && s.settings.width >= 2 * s.settings.h &&
+           s.settings.height >= 2 * s.settings.h,
+       "bad settings");
+  need(s.cohesion.size() == s.materials.size() * s.materials.size(), "cohesion table size");
+  need(s.source_state.size() == s.sources.size(), "source state count");
+  for (size_t i = 0; i < n; ++i) {
+    need(p.material[i] < s.materials.size(), "particle material out of range");
+    need(p.id[i] < s.next_id, "particle id out of range");
+  }
+  for (const Source& src : s.sources)
+    need(src.material >= 0 && static_cast<size_t>(src.material) < s.materials.size(),
+         "source material out of range");
+  const auto& off = s.springs.offset;
+  need(off.size() == n + 1 && off[0] == 0, "spring rows");
+  for (size_t i = 0; i < n; ++i)
+    need(off[i] <= off[i + 1], "spring rows not increasing");
+  need(off[n] == s.springs.partner.size() && s.springs.rest.size() == s.springs.partner.size(),
+       "spring arrays");
+  for (uint32_t partner : s.springs.partner)
+    need(partner < s.next_id, "spring partner id");
+}
+
+}  // namespace
+
+void World::save(std::ostream& out) const {
+  Writer w;
+  detail::WorldState& s = *state_;
+  // Rows for particles added since the last substep.
+  s.springs.offset.resize(s.n() + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
+  serialize(w, s);
+  const std::string& payload = w.data();
+  const uint32_t version = kVersion;
+  const uint64_t size = payload.size();
+  const uint64_t checksum = fnv1a(payload);
+  out.write(kMagic, sizeof kMagic);
+  out.write(reinterpret_cast<const char*>(&version), sizeof version);
+  out.write(reinterpret_cast<const char*>(&size), sizeof size);
+  out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+  out.write(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+}
+
+World World::load(std::istream& in) {
+  char magic[8] = {};
+  in.read(magic, sizeof magic);
+  if (in.gcount() != sizeof magic || std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw StateFileError("not an Ooze state file (bad magic)");
+  uint32_t version = 0;
+  uint64_t size = 0;
+  in.read(reinterpret_cast<char*>(&version), sizeof version);
+  in.read(reinterpret_cast<char*>(&size), sizeof size);
+  if (!in) throw StateFileError("damaged state file (truncated header)");
+  if (version != kVersion)
+    throw StateFileError("state file format version " + std::to_string(version) +
+                         ", this build reads version " + std::to_string(kVersion));
+  if (size > kMaxPayload) throw StateFileError("damaged state file (payload size)");
+  std::string payload;
+  payload.resize(size);
+  in.read(payload.data(), static_cast<std::streamsize>(size));
+  uint64_t checksum = 0;
+  in.read(reinterpret_cast<char*>(&checksum), sizeof checksum);
+  if (!in) throw StateFileError("damaged state file (truncated)");
+  if (checksum != fnv1a(payload)) throw StateFileError("damaged state file (checksum mismatch)");
+
+  World world;
+  detail::WorldState& s = world.state();
+  Reader r(payload);
+  serialize(r, s);
+  if (!r.at_end()) throw StateFileError("damaged state file (trailing bytes)");
+  check_consistency(s);
+  detail::rebuild_derived(s);
+  detail::rebuild_id_index(s);
+  world.set_threads(0);
+  return world;
+}
+
+}  // namespace ooze

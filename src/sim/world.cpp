@@ -1,0 +1,601 @@
+// World: construction, the substep loop (Clavet et al. 2005 Algorithm 1,
+// extended: DESIGN.md section 2) and the public accessors.
+//
+// One deliberate change to the order of DESIGN.md: particles are sorted by cell
+// once, at the start of the substep, and that grid serves every pair pass of
+// the substep (viscosity, springs, relaxation). The state between substeps is
+// then just positions, velocities, order and springs, so a saved and reloaded
+// world continues bit-identically, and only one sort is paid per substep.
+// Pairs that come within h during the prediction but were binned more than a
+// cell apart are missed for that substep; the kernels vanish at r = h, so the
+// missed contributions are small, and the adaptive substep count bounds them.
+#include "ooze/world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "world_state.hpp"
+
+namespace ooze {
+
+using detail::kNoIndex;
+using detail::WorldState;
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::kEmit:
+      return "emit";
+    case Stage::kGrid:
+      return "grid";
+    case Stage::kForces:
+      return "forces";
+    case Stage::kViscosity:
+      return "viscosity";
+    case Stage::kPredict:
+      return "predict";
+    case Stage::kSprings:
+      return "springs";
+    case Stage::kRelaxation:
+      return "relaxation";
+    case Stage::kBodies:
+      return "bodies";
+    case Stage::kCollisions:
+      return "collisions";
+    case Stage::kVelocity:
+      return "velocity";
+    case Stage::kCount:
+      break;
+  }
+  return "?";
+}
+
+namespace detail {
+
+// Where the zero of the pressure sits, as the factor kappa in rho0 = rho_lattice
+// + kappa (k_near / k) rho_near_lattice (see rebuild_derived). The half-plane
+// estimate gives 0.5. Measured as the interior density of a zero-gravity drop
+// over the lattice density (h = 3 spacings): 0.996 with kappa 0.38 at surface
+// tension 1; at tension 0.15, 0.944 with 0.38, 0.984 with 0.5, 1.017 with 0.6.
+// A weaker attraction needs the zero further up; linear in the tension t:
+float near_balance(float tension) {
+  return 0.38f + 0.2f * (1.0f - tension);
+}
+
+void rebuild_derived(WorldState& s) {
+  const WorldSettings& set = s.settings;
+  const float h = set.h;
+  s.rest_density = lattice_density(h, set.spacing);
+  s.rest_near_density = lattice_near_density(h, set.spacing);
+  s.rest_neighbours = lattice_neighbour_count(h, set.spacing);
+  s.collision_radius = 0.5f * set.spacing;
+  const size_t nm = s.nmat();
+  s.mc.resize(nm);
+  s.any_springs = false;
+  s.any_viscosity = false;
+  for (size_t i = 0; i < nm; ++i) {
+    const Material& m = s.materials[i];
+    MaterialConstants& c = s.mc[i];
+    c.mass = m.density * set.spacing * set.spacing;
+    // MODEL.md section 3: k = stiffness / (h rho0), sigma = nu / h^2, beta = b / h.
+    c.k = m.stiffness / (h * s.rest_density);
+    c.k_near = m.near_stiffness / (h * s.rest_near_density);
+    // The near-pressure always pushes, so with the pressure's zero at the lattice
+    // density a fluid settles expanded. Where the pressure and near-pressure
+    // displacements balance at a free surface (half-plane moments of the kernels:
+    // int (1-q) q dq = 1/6, int (1-q)^2 q dq = 1/12, so P = -P_near / 2) the fluid
+    // is at rest; putting that balance at the lattice density makes a fluid rest
+    // at the spacing its blocks are filled at (MODEL.md section 2). The paper's
+    // rho0 is a free parameter (10 in its section 7.3); this is how we choose it.
+    c.rho0 = s.rest_density + near_balance(std::clamp(m.surface_tension, 0.0f, 1.0f)) *
+                                  (c.k > 0 ? c.k_near / c.k : 0.0f) * s.rest_near_density;
+    c.sigma = m.viscosity_linear / (h * h);
+    c.beta = m.viscosity_quadratic / h;
+    c.springs = m.springs;
+    c.k_spring = m.spring_stiffness;
+    c.yield_stretch = m.yield_stretch;
+    c.yield_compress = m.yield_compress;
+    c.alpha_stretch = m.plasticity_stretch;
+    c.alpha_compress = m.plasticity_compress;
+    c.tear_ratio = m.tear_ratio;
+    c.friction = m.friction;
+    c.stickiness = m.stickiness;
+    c.stick_distance = m.stick_distance;
+    s.any_springs = s.any_springs || m.springs != SpringMode::kNone;
+    s.any_viscosity = s.any_viscosity || c.sigma > 0 || c.beta > 0;
+  }
+  s.pair_sigma.assign(nm * nm, 0);
+  s.pair_beta.assign(nm * nm, 0);
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b) {
+      s.pair_sigma[a * nm + b] = 0.5f * (s.mc[a].sigma + s.mc[b].sigma);
+      s.pair_beta[a * nm + b] = 0.5f * (s.mc[a].beta + s.mc[b].beta);
+    }
+  if (s.cohesion.size() != nm * nm) s.cohesion.assign(nm * nm, 1.0f);
+  s.pair_attraction.assign(nm * nm, 1.0f);
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b)
+      s.pair_attraction[a * nm + b] =
+          s.cohesion[a * nm + b] *
+          std::min(s.materials[a].surface_tension, s.materials[b].surface_tension);
+  s.shapes.clear();
+  const float r_c = s.collision_radius;
+  for (const Obstacle& o : s.obstacles) {
+    ObstacleShape shape;
+    shape.friction = o.friction ? *o.friction : -1.0f;
+    shape.stickiness = o.stickiness ? *o.stickiness : -1.0f;
+    switch (o.shape) {
+      case Obstacle::Shape::kCircle:
+        shape.is_circle = true;
+        shape.center = o.center;
+        shape.radius = o.radius + r_c;
+        break;
+      case Obstacle::Shape::kBox:
+        shape.center = o.center;
+        shape.axis = {std::cos(o.angle), std::sin(o.angle)};
+        shape.half = {o.half_extents.x + r_c, o.half_extents.y + r_c};
+        break;
+      case Obstacle::Shape::kSegment: {
+        const Vec2 d = o.b - o.a;
+        shape.center = (o.a + o.b) * 0.5f;
+        shape.axis = normalized(d);
+        if (length(d) == 0) shape.axis = {1, 0};
+        shape.half = {0.5f * length(d) + r_c, 0.5f * o.thickness + r_c};
+        break;
+      }
+    }
+    s.shapes.push_back(shape);
+  }
+  s.grid.configure(set.width, set.height, h);
+}
+
+float lattice_sum_linear(const WorldState& s) {
+  const float h = s.settings.h, sp = s.settings.spacing;
+  const int reach = static_cast<int>(std::ceil(h / sp));
+  float sum = 0;
+  for (int j = -reach; j <= reach; ++j)
+    for (int i = -reach; i <= reach; ++i) {
+      const float r = sp * std::sqrt(static_cast<float>(i * i + j * j));
+      if ((i || j) && r < h) sum += 1.0f - r / h;
+    }
+  return sum;
+}
+
+void rebuild_id_index(WorldState& s) {
+  s.index_of_id.assign(s.next_id, kNoIndex);
+  for (size_t i = 0; i < s.n(); ++i)
+    s.index_of_id[s.p.id[i]] = static_cast<uint32_t>(i);
+}
+
+// Stage 5 of DESIGN.md, moved to the start of the substep (see the top of this file).
+void sort_by_cell(WorldState& s) {
+  const size_t n = s.n();
+  Springs& sp = s.springs;
+  // Particles added since the last sort have no spring rows yet.
+  sp.offset.resize(n + 1, sp.offset.empty() ? 0 : sp.offset.back());
+  s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order);
+  s.p.permute(s.order, s.scratch);
+  if (sp.stored() > 0) {
+    Springs& next = s.springs_scratch;
+    next.offset.resize(n + 1);
+    next.partner.resize(sp.stored());
+    next.rest.resize(sp.stored());
+    next.offset[0] = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t o = s.order[i];
+      const uint32_t count = sp.offset[o + 1] - sp.offset[o];
+      std::copy_n(sp.partner.begin() + sp.offset[o], count, next.partner.begin() + next.offset[i]);
+      std::copy_n(sp.rest.begin() + sp.offset[o], count, next.rest.begin() + next.offset[i]);
+      next.offset[i + 1] = next.offset[i] + count;
+    }
+    std::swap(sp, next);
+  } else {
+    std::fill(sp.offset.begin(), sp.offset.end(), 0u);
+  }
+  rebuild_id_index(s);
+}
+
+namespace {
+
+void validate(const WorldConfig& c) {
+  const WorldSettings& s = c.settings;
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  need(s.h > 0 && std::isfinite(s.h), "h must be > 0");
+  need(s.spacing > 0 && s.spacing < s.h, "spacing must be > 0 and < h");
+  need(s.width >= 2 * s.h && s.height >= 2 * s.h, "the domain must be at least 2 h wide and high");
+  need(s.time_step > 0 && std::isfinite(s.time_step), "time_step must be > 0");
+  need(s.substeps.fixed >= 0 && s.substeps.min >= 1 && s.substeps.max >= s.substeps.min,
+       "substep bounds must satisfy 1 <= min <= max");
+  need(s.substeps.cfl > 0, "cfl must be > 0");
+  need(s.particle_cap > 0, "particle_cap must be > 0");
+  need(!c.materials.empty() && c.materials.size() < 65535, "need 1 to 65534 materials");
+  need(static_cast<int64_t>(c.particles.size()) <= s.particle_cap,
+       "more particles than the particle cap");
+  for (const ParticleInit& p : c.particles)
+    need(p.material >= 0 && p.material < static_cast<int>(c.materials.size()),
+         "particle material out of range");
+  for (const Source& src : c.sources)
+    need(src.material >= 0 && src.material < static_cast<int>(c.materials.size()),
+         "source material out of range");
+  for (const Cohesion& k : c.cohesion)
+    need(k.a >= 0 && k.b >= 0 && k.a < static_cast<int>(c.materials.size()) &&
+             k.b < static_cast<int>(c.materials.size()),
+         "cohesion material out of range");
+}
+
+}  // namespace
+}  // namespace detail
+
+World::World() : state_(std::make_unique<WorldState>()) {}
+
+World::World(const WorldConfig& config) : World() {
+  detail::validate(config);
+  WorldState& s = *state_;
+  s.settings = config.settings;
+  s.materials = config.materials;
+  s.obstacles = config.obstacles;
+  s.sources = config.sources;
+  s.source_state.assign(s.sources.size(), {});
+  s.drains = config.drains;
+  const size_t nm = s.nmat();
+  s.cohesion.assign(nm * nm, 1.0f);
+  for (const Cohesion& k : config.cohesion) {
+    s.cohesion[k.a * nm + k.b] = k.value;
+    s.cohesion[k.b * nm + k.a] = k.value;
+  }
+  s.rng ^= config.settings.seed * 0xD1B54A32D192ED03ull;
+  s.p.reserve(config.particles.size());
+  for (const ParticleInit& q : config.particles)
+    s.p.push_back(q.position.x, q.position.y, q.velocity.x, q.velocity.y,
+                  static_cast<uint16_t>(q.material), s.next_id++,
+                  std::numeric_limits<float>::infinity());
+  s.springs.offset.assign(s.n() + 1, 0);
+  detail::rebuild_derived(s);
+  set_threads(config.threads);
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+namespace {
+
+// Adaptive substeps: a particle moves at most cfl * h per substep, counting the
+// pressure wave speed (about sqrt(stiffness)) and the elastic wave of springs.
+int choose_substeps(const WorldState& s) {
+  const WorldSettings& set = s.settings;
+  if (set.substeps.fixed > 0) return set.substeps.fixed;
+  float v2 = 0;
+  for (size_t i = 0; i < s.n(); ++i)
+    v2 = std::max(v2, s.p.vx[i] * s.p.vx[i] + s.p.vy[i] * s.p.vy[i]);
+  float wave = 0;
+  std::vector<bool> used(s.nmat(), false);
+  for (size_t i = 0; i < s.n(); ++i)
+    used[s.p.material[i]] = true;
+  for (const Source& src : s.sources)
+    used[src.material] = true;
+  for (size_t m = 0; m < s.nmat(); ++m) {
+    if (!used[m]) continue;
+    const Material& mat = s.materials[m];
+    wave = std::max(wave, std::sqrt(mat.stiffness + mat.near_stiffness));
+    if (mat.springs != SpringMode::kNone)
+      wave = std::max(wave, set.h * std::sqrt(mat.spring_stiffness * 0.5f * s.rest_neighbours));
+  }
+  float source_speed = 0;
+  for (const Source& src : s.sources)
+    source_speed = std::max(source_speed, src.speed);
+  const float speed =
+      std::sqrt(v2) + length(set.gravity) * set.time_step + wave + source_speed +
+      length(s.user_force.active ? Vec2{s.user_force.strength, 0} : Vec2{}) * set.time_step;
+  const float dt_max = set.substeps.cfl * set.h / std::max(speed, 1e-6f);
+  const int n = static_cast<int>(std::ceil(set.time_step / dt_max));
+  return std::clamp(n, set.substeps.min, set.substeps.max);
+}
+
+class StageTimer {
+ public:
+  StageTimer(WorldState& s, Stage stage)
+      : s_(s), stage_(stage), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    s_.stage_ms[static_cast<size_t>(stage_)] +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+            .count();
+  }
+
+ private:
+  WorldState& s_;
+  Stage stage_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// One substep of Algorithm 1 (DESIGN.md section 2). Returns false on failure.
+bool substep(WorldState& s, float dt) {
+  using namespace detail;
+  {
+    StageTimer t(s, Stage::kEmit);
+    emit_and_remove(s, dt);
+  }
+  {
+    StageTimer t(s, Stage::kGrid);
+    sort_by_cell(s);
+  }
+  {
+    StageTimer t(s, Stage::kForces);
+    apply_forces(s, dt);
+  }
+  if (s.any_viscosity) {
+    StageTimer t(s, Stage::kViscosity);
+    apply_viscosity(s, dt);
+  }
+  {
+    StageTimer t(s, Stage::kPredict);
+    predict_positions(s, dt);
+  }
+  if (s.any_springs) {
+    StageTimer t(s, Stage::kSprings);
+    adjust_springs(s, dt);
+    apply_spring_displacements(s, dt);
+  }
+  {
+    StageTimer t(s, Stage::kRelaxation);
+    relax_density(s, dt);
+  }
+  {
+    StageTimer t(s, Stage::kCollisions);
+    resolve_collisions(s, dt);
+  }
+  StageTimer t(s, Stage::kVelocity);
+  ++s.timed_substeps;
+  return update_velocities(s, dt);
+}
+
+}  // namespace
+
+void World::step() {
+  WorldState& s = *state_;
+  if (s.failed) return;
+  const int n = choose_substeps(s);
+  const float dt = s.settings.time_step / static_cast<float>(n);
+  for (int k = 0; k < n; ++k) {
+    const bool ok = substep(s, dt);
+    s.time += dt;
+    if (!ok) {
+      s.failed = true;
+      s.failure.step = s.steps + 1;
+      break;
+    }
+  }
+  s.last_substeps = n;
+  ++s.steps;
+}
+
+double World::time() const {
+  return state_->time;
+}
+int64_t World::step_count() const {
+  return state_->steps;
+}
+int World::last_substeps() const {
+  return state_->last_substeps;
+}
+size_t World::particle_count() const {
+  return state_->n();
+}
+const float* World::x() const {
+  return state_->p.x.data();
+}
+const float* World::y() const {
+  return state_->p.y.data();
+}
+const float* World::vx() const {
+  return state_->p.vx.data();
+}
+const float* World::vy() const {
+  return state_->p.vy.data();
+}
+const uint16_t* World::material_index() const {
+  return state_->p.material.data();
+}
+const uint32_t* World::id() const {
+  return state_->p.id.data();
+}
+size_t World::spring_count() const {
+  return state_->springs.stored() / 2;
+}
+
+std::vector<World::SpringRecord> World::springs() const {
+  const WorldState& s = *state_;
+  std::vector<SpringRecord> out;
+  const size_t rows = std::min(s.n(), s.springs.offset.size() - 1);
+  for (size_t i = 0; i < rows; ++i)
+    for (uint32_t k = s.springs.offset[i]; k < s.springs.offset[i + 1]; ++k)
+      if (s.p.id[i] < s.springs.partner[k])
+        out.push_back({s.p.id[i], s.springs.partner[k], s.springs.rest[k]});
+  std::sort(out.begin(), out.end(), [](const SpringRecord& a, const SpringRecord& b) {
+    return a.a != b.a ? a.a < b.a : a.b < b.b;
+  });
+  return out;
+}
+
+const WorldSettings& World::settings() const {
+  return state_->settings;
+}
+const std::vector<Material>& World::materials() const {
+  return state_->materials;
+}
+const std::vector<Obstacle>& World::obstacles() const {
+  return state_->obstacles;
+}
+const std::vector<Source>& World::sources() const {
+  return state_->sources;
+}
+const std::vector<Drain>& World::drains() const {
+  return state_->drains;
+}
+float World::cohesion(int a, int b) const {
+  return state_->pair_cohesion(a, b);
+}
+float World::particle_mass(int material) const {
+  return state_->mc.at(material).mass;
+}
+float World::rest_kernel_density() const {
+  return state_->rest_density;
+}
+int World::rest_neighbour_count() const {
+  return state_->rest_neighbours;
+}
+
+void World::set_gravity(Vec2 gravity) {
+  state_->settings.gravity = gravity;
+}
+void World::set_material(int index, const Material& material) {
+  state_->materials.at(index) = material;
+  detail::rebuild_derived(*state_);
+}
+void World::set_user_force(const UserForce& force) {
+  state_->user_force = force;
+}
+void World::set_substeps(const SubstepPolicy& policy) {
+  state_->settings.substeps = policy;
+}
+void World::set_particle_cap(int64_t cap) {
+  state_->settings.particle_cap = std::max<int64_t>(1, cap);
+}
+void World::set_threads(int threads) {
+  state_->pool = std::make_unique<ThreadPool>(threads);
+  state_->threads = state_->pool->size();
+}
+int World::threads() const {
+  return state_->threads;
+}
+
+size_t World::add_particles(const std::vector<ParticleInit>& particles) {
+  WorldState& s = *state_;
+  size_t added = 0;
+  for (const ParticleInit& q : particles) {
+    if (static_cast<int64_t>(s.n()) >= s.settings.particle_cap) {
+      if (!s.cap_reported) {
+        s.cap_reported = true;
+        s.messages.push_back("particle cap of " + std::to_string(s.settings.particle_cap) +
+                             " reached: no more particles are added");
+      }
+      break;
+    }
+    if (q.material < 0 || q.material >= static_cast<int>(s.nmat())) continue;
+    s.p.push_back(q.position.x, q.position.y, q.velocity.x, q.velocity.y,
+                  static_cast<uint16_t>(q.material), s.next_id++,
+                  std::numeric_limits<float>::infinity());
+    ++added;
+  }
+  return added;
+}
+
+size_t World::remove_particles_in_circle(Vec2 center, float radius) {
+  WorldState& s = *state_;
+  const size_t n = s.n();
+  s.springs.offset.resize(n + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
+  s.keep.assign(n, 1);
+  size_t removed = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float dx = s.p.x[i] - center.x, dy = s.p.y[i] - center.y;
+    if (dx * dx + dy * dy <= radius * radius) {
+      s.keep[i] = 0;
+      ++removed;
+    }
+  }
+  if (removed == 0) return 0;
+  detail::Springs next;
+  for (size_t i = 0; i < n; ++i) {
+    if (!s.keep[i]) continue;
+    for (uint32_t k = s.springs.offset[i]; k < s.springs.offset[i + 1]; ++k) {
+      next.partner.push_back(s.springs.partner[k]);
+      next.rest.push_back(s.springs.rest[k]);
+    }
+    next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
+  }
+  s.springs = std::move(next);
+  s.p.compact(s.keep);
+  detail::rebuild_id_index(s);
+  return removed;
+}
+
+std::vector<std::string> World::take_messages() {
+  std::vector<std::string> out;
+  out.swap(state_->messages);
+  return out;
+}
+bool World::failed() const {
+  return state_->failed;
+}
+const Failure& World::failure() const {
+  return state_->failure;
+}
+
+std::array<double, static_cast<size_t>(Stage::kCount)> World::stage_milliseconds() const {
+  return state_->stage_ms;
+}
+int64_t World::timed_substeps() const {
+  return state_->timed_substeps;
+}
+void World::reset_stage_timings() {
+  state_->stage_ms.fill(0);
+  state_->timed_substeps = 0;
+}
+
+namespace {
+struct Fnv1a {
+  uint64_t h = 1469598103934665603ull;
+  void bytes(const void* data, size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ull;
+    }
+  }
+  template <class T>
+  void array(const std::vector<T>& v) {
+    const uint64_t n = v.size();
+    bytes(&n, sizeof n);
+    if (!v.empty()) bytes(v.data(), v.size() * sizeof(T));
+  }
+};
+}  // namespace
+
+uint64_t World::state_hash() const {
+  const WorldState& s = *state_;
+  Fnv1a f;
+  f.array(s.p.x);
+  f.array(s.p.y);
+  f.array(s.p.vx);
+  f.array(s.p.vy);
+  f.array(s.p.id);
+  f.array(s.p.material);
+  f.array(s.springs.partner);
+  f.array(s.springs.rest);
+  return f.h;
+}
+
+void World::save_file(const std::string& path) const {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw StateFileError(path + ": cannot open for writing");
+  save(out);
+  out.flush();
+  if (!out) throw StateFileError(path + ": write failed");
+}
+
+World World::load_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StateFileError(path + ": cannot open");
+  try {
+    return load(in);
+  } catch (const StateFileError& e) {
+    throw StateFileError(path + ": " + e.what());
+  }
+}
+
+}  // namespace ooze

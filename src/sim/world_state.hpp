@@ -1,0 +1,181 @@
+// Everything a World holds. Internal to the library (and its tests).
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neighbour_grid.hpp"
+#include "ooze/thread_pool.hpp"
+#include "ooze/world.hpp"
+#include "particles.hpp"
+
+namespace ooze::detail {
+
+// Per-material solver constants derived from a Material, h and the spacing
+// (the SI-to-solver conversions of docs/MODEL.md section 3).
+struct MaterialConstants {
+  float mass = 0;           // kg per metre of depth
+  float k = 0, k_near = 0;  // pressure stiffness, m/s^2 per unit of kernel density
+  float rho0 = 0;           // zero of the pressure P = k (rho - rho0), kernel density units
+  float sigma = 0;          // linear viscosity, 1/s
+  float beta = 0;           // quadratic viscosity, s/m
+  SpringMode springs = SpringMode::kNone;
+  float k_spring = 0;  // 1/s^2
+  float yield_stretch = 0, yield_compress = 0;
+  float alpha_stretch = 0, alpha_compress = 0;  // 1/s
+  float tear_ratio = 0;
+  float friction = 0, stickiness = 0, stick_distance = 0;
+};
+
+// An obstacle as the solver sees it: a box (segments become thin boxes) or a
+// circle, already grown by the particle collision radius.
+struct ObstacleShape {
+  bool is_circle = false;
+  Vec2 center;
+  Vec2 axis{1.0f, 0.0f};                 // box local x axis
+  Vec2 half{0.0f, 0.0f};                 // box half extents incl. collision radius
+  float radius = 0;                      // circle radius incl. collision radius
+  float friction = -1, stickiness = -1;  // < 0: the material's
+};
+
+struct SourceState {
+  double accumulator = 0;  // fractional particles owed
+  int64_t emitted = 0;
+};
+
+struct WorldState {
+  // Definition (saved).
+  WorldSettings settings;
+  std::vector<Material> materials;
+  std::vector<float> cohesion;  // materials x materials, symmetric, as configured (default 1)
+  std::vector<Obstacle> obstacles;
+  std::vector<Source> sources;
+  std::vector<SourceState> source_state;
+  std::vector<Drain> drains;
+
+  // Dynamic state (saved).
+  Particles p;
+  Springs springs;
+  uint32_t next_id = 0;
+  double time = 0;
+  int64_t steps = 0;
+  int last_substeps = 0;
+  uint64_t rng = 0x9E3779B97F4A7C15ull;
+  bool cap_reported = false;
+  bool failed = false;
+  Failure failure;
+
+  // Transient inputs and outputs (not saved).
+  UserForce user_force;
+  std::vector<std::string> messages;
+  int threads = 0;
+  std::unique_ptr<ThreadPool> pool;
+  std::array<double, static_cast<size_t>(Stage::kCount)> stage_ms{};
+  int64_t timed_substeps = 0;
+
+  // Derived from the definition by rebuild_derived().
+  std::vector<MaterialConstants> mc;
+  std::vector<float> pair_sigma, pair_beta;  // materials x materials
+  // Attraction factor of a pair: cohesion(a, b) * min(tension_a, tension_b).
+  std::vector<float> pair_attraction;
+  std::vector<ObstacleShape> shapes;
+  float rest_density = 1, rest_near_density = 1;
+  int rest_neighbours = 0;
+  float collision_radius = 0;
+  bool any_springs = false, any_viscosity = false;
+
+  // Scratch, reused every substep.
+  NeighbourGrid grid;
+  std::vector<uint32_t> order;
+  std::vector<uint32_t> index_of_id;  // stable id -> current index, kNoIndex if gone
+  Particles scratch;
+  Springs springs_scratch;
+  std::vector<float> pressure, pressure_near, dvx, dvy, damping;
+  // Displacement of the current pass, and the sum of all position corrections
+  // since the prediction (see apply_displacements).
+  std::vector<float> disp_x, disp_y, corr_x, corr_y;
+  std::vector<uint8_t> keep;
+
+  size_t n() const { return p.size(); }
+  size_t nmat() const { return materials.size(); }
+  float pair_cohesion(int a, int b) const { return cohesion[a * nmat() + b]; }
+  ThreadPool& threads_pool() { return *pool; }
+};
+
+// Sum of (1 - r/h) over the rest lattice (for bounds on pair sums).
+float lattice_sum_linear(const WorldState& s);
+// Recomputes MaterialConstants, pair tables and obstacle shapes from the definition.
+void rebuild_derived(WorldState& s);
+// Rebuilds index_of_id from the current particle order.
+void rebuild_id_index(WorldState& s);
+
+// Deterministic random numbers (splitmix64), state kept in the world and saved.
+inline uint64_t next_random(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+inline float random_unit(uint64_t& state) {  // [0, 1)
+  return static_cast<float>(next_random(state) >> 40) * (1.0f / 16777216.0f);
+}
+
+// A fixed direction for a pair of coincident particles, antisymmetric in the
+// pair, so that a pass can still push them apart deterministically.
+inline Vec2 coincident_direction(uint32_t id_i, uint32_t id_j) {
+  uint64_t seed = (static_cast<uint64_t>(std::min(id_i, id_j)) << 32) | std::max(id_i, id_j);
+  const float angle = random_unit(seed) * 6.2831853f;
+  const Vec2 d{std::cos(angle), std::sin(angle)};
+  return id_i < id_j ? d : -d;
+}
+
+// Calls fn(begin, end) for the contiguous index ranges of the particles in the
+// 3x3 cells around particle i (candidates: the caller tests the distance). Inner
+// loops over a range are branch-free in the passes, so that they stream.
+template <class Fn>
+inline void for_each_candidate_range(const WorldState& s, size_t i, Fn&& fn) {
+  s.grid.for_each_neighbour_range(s.grid.particle_cell(i), fn);
+}
+
+// Calls fn(j, dx, dy, r2) for every particle j != i within h of particle i,
+// with (dx, dy) = x_j - x_i, reading positions from px, py.
+template <class Fn>
+inline void for_each_neighbour(const WorldState& s, const float* px, const float* py, size_t i,
+                               float h2, Fn&& fn) {
+  const float xi = px[i], yi = py[i];
+  s.grid.for_each_neighbour_range(s.grid.particle_cell(i), [&](uint32_t begin, uint32_t end) {
+    for (uint32_t j = begin; j < end; ++j) {
+      const float dx = px[j] - xi, dy = py[j] - yi;
+      const float r2 = dx * dx + dy * dy;
+      if (r2 < h2 && j != i) fn(j, dx, dy, r2);
+    }
+  });
+}
+
+// The stages, one file each (src/sim/<stage>.cpp).
+void emit_and_remove(WorldState& s, float dt);             // sources_and_drains.cpp
+void sort_by_cell(WorldState& s);                          // world.cpp
+void apply_forces(WorldState& s, float dt);                // forces.cpp
+void apply_viscosity(WorldState& s, float dt);             // viscosity.cpp
+void predict_positions(WorldState& s, float dt);           // forces.cpp
+void adjust_springs(WorldState& s, float dt);              // springs.cpp
+void apply_spring_displacements(WorldState& s, float dt);  // springs.cpp
+void relax_density(WorldState& s, float dt);               // density_relaxation.cpp
+void resolve_collisions(WorldState& s, float dt);          // collisions.cpp
+// x += disp and corr += disp: the position corrections of springs, relaxation
+// and collisions are summed apart from the positions, so that the velocity
+// update v = (x - x_prev) / dt can be done as v = v_predicted + corr / dt. The
+// two are equal in exact arithmetic; the second does not turn the rounding of
+// positions to float into velocity noise, and keeps pair passes' exact
+// antisymmetry, so momentum is conserved to the precision of the sums.
+void apply_displacements(WorldState& s);  // forces.cpp
+// v = (x - x_prev) / dt; returns false and fills s.failure on NaN or blow-up.
+bool update_velocities(WorldState& s, float dt);  // forces.cpp
+
+// Signed distance from p to an obstacle shape (negative inside) and the outward normal.
+float obstacle_distance(const ObstacleShape& shape, Vec2 p, Vec2* normal);
+
+}  // namespace ooze::detail

@@ -1,0 +1,99 @@
+// Walls and static obstacles: nothing passes through however fast it moves,
+// friction slows sliding, stickiness holds particles to a surface.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+TEST(Collisions, FastParticlesDoNotTunnelThroughAThinSegment) {
+  WorldConfig c = make_config(2.0f, 2.0f, {0, 0});
+  Obstacle wall;
+  wall.shape = Obstacle::Shape::kSegment;
+  wall.a = {1.0f, 0.2f};
+  wall.b = {1.0f, 1.8f};
+  wall.thickness = 0.005f;
+  c.obstacles.push_back(wall);
+  // A sparse column of particles at 40 m/s: 0.67 m a step, with fixed, few substeps.
+  for (int k = 0; k < 20; ++k)
+    c.particles.push_back({{0.5f, 0.3f + 0.07f * k}, {40.0f, 0.0f}, 0});
+  c.settings.substeps.fixed = 2;
+  World w(c);
+  for (int k = 0; k < 30; ++k) {
+    w.step();
+    for (size_t i = 0; i < w.particle_count(); ++i)
+      ASSERT_LT(w.x()[i], 1.0f) << "step " << k;
+  }
+}
+
+TEST(Collisions, ParticlesInsideObstaclesArePushedOut) {
+  WorldConfig c = make_config(2.0f, 2.0f, {0, 0});
+  Obstacle box;
+  box.shape = Obstacle::Shape::kBox;
+  box.center = {1.0f, 1.0f};
+  box.half_extents = {0.2f, 0.1f};
+  box.angle = 0.5f;
+  c.obstacles.push_back(box);
+  Obstacle ball;
+  ball.shape = Obstacle::Shape::kCircle;
+  ball.center = {0.4f, 0.4f};
+  ball.radius = 0.15f;
+  c.obstacles.push_back(ball);
+  c.particles.push_back({{1.0f, 1.0f}, {}, 0});
+  c.particles.push_back({{1.05f, 1.02f}, {}, 0});
+  c.particles.push_back({{0.41f, 0.38f}, {}, 0});
+  World w(c);
+  w.step();
+  const auto& state = w.state();
+  (void)state;
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    const Vec2 p{w.x()[i], w.y()[i]};
+    const Vec2 local = rotate(p - box.center, -box.angle);
+    const bool in_box =
+        std::fabs(local.x) < box.half_extents.x && std::fabs(local.y) < box.half_extents.y;
+    EXPECT_FALSE(in_box) << i;
+    EXPECT_GE(length(p - ball.center), ball.radius) << i;
+  }
+}
+
+// Distance a particle slides along the floor in 0.5 s, launched at 2 m/s.
+float slide_distance(float friction) {
+  WorldConfig c = make_config(4.0f, 1.0f);
+  c.materials[0].friction = friction;
+  c.particles.push_back({{0.5f, c.settings.spacing * 0.5f}, {2.0f, 0.0f}, 0});
+  World w(c);
+  run_seconds(w, 0.5);
+  return w.x()[0] - 0.5f;
+}
+
+TEST(Collisions, WetFrictionSlowsSliding) {
+  const float slip = slide_distance(0.0f);
+  const float sticky = slide_distance(0.5f);
+  EXPECT_NEAR(slip, 1.0f, 0.02f);  // no friction: 2 m/s for 0.5 s
+  EXPECT_LT(sticky, 0.2f);
+}
+
+TEST(Collisions, StickinessHoldsParticlesUnderACeiling) {
+  // Zero-gravity is not needed: with enough stickiness a film hangs from the ceiling
+  // against gravity, and without it the film falls.
+  auto fallen = [](float stickiness) {
+    WorldConfig c = make_config(1.0f, 1.0f);
+    c.materials[0].stickiness = stickiness;
+    c.materials[0].stick_distance = 0.03f;
+    const float s = c.settings.spacing;
+    for (int i = 0; i < 40; ++i)
+      c.particles.push_back({{0.1f + i * s, 1.0f - 0.5f * s - 0.004f}, {}, 0});
+    World w(c);
+    run_seconds(w, 0.5);
+    int count = 0;
+    for (size_t i = 0; i < w.particle_count(); ++i)
+      count += w.y()[i] < 0.9f;
+    return count;
+  };
+  EXPECT_EQ(fallen(20000.0f), 0);
+  EXPECT_EQ(fallen(0.0f), 40);
+}
+
+}  // namespace
+}  // namespace ooze::test

@@ -1,0 +1,50 @@
+// Results are bit-identical for any thread count, for fluids and for springs.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+uint64_t hash_after_steps(int threads, const std::string& material, int steps) {
+  WorldConfig c = make_config(2.0f, 1.5f);
+  // Enough particles for several parallel chunks of every pass.
+  add_rectangle(c, material_index(material), 0.0f, 0.0f, 0.8f, 0.9f);
+  add_rectangle(c, material_index("water"), 1.2f, 0.0f, 2.0f, 0.3f);
+  Source src;
+  src.position = {1.0f, 1.3f};
+  src.material = material_index(material);
+  src.rate = 600;
+  src.spread = 0.3f;
+  c.sources.push_back(src);
+  c.threads = threads;
+  World w(c);
+  for (int k = 0; k < steps; ++k)
+    w.step();
+  EXPECT_FALSE(w.failed());
+  return w.state_hash();
+}
+
+class Determinism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Determinism, SameStateHashFor1_2_3And8Threads) {
+  const uint64_t one = hash_after_steps(1, GetParam(), 12);
+  EXPECT_EQ(hash_after_steps(2, GetParam(), 12), one);
+  EXPECT_EQ(hash_after_steps(3, GetParam(), 12), one);
+  EXPECT_EQ(hash_after_steps(8, GetParam(), 12), one);
+}
+
+INSTANTIATE_TEST_SUITE_P(FluidAndSpringMaterials, Determinism,
+                         ::testing::Values("water", "slime", "jelly"));
+
+TEST(Determinism, TheHashSeesEveryChange) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  add_rectangle(c, 0, 0.2f, 0.2f, 0.4f, 0.4f);
+  World a(c), b(c);
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  b.step();
+  EXPECT_NE(a.state_hash(), b.state_hash());
+}
+
+}  // namespace
+}  // namespace ooze::test

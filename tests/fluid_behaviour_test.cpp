@@ -1,0 +1,114 @@
+// Whole-fluid behaviour: rest, surface tension, viscosity, layering by density,
+// and a long dam break. Each runs the real solver on a real (built-in) scene.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ooze/scene.hpp"
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+World world_from_scene(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return World(load_scene(name, overrides).config);
+}
+
+TEST(FluidBehaviour, ASettledTankStaysAtRest) {
+  WorldConfig c = make_config(1.0f, 0.8f);
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.4f);
+  World w(c);
+  run_seconds(w, 3.0);  // let the initial lattice settle
+  ASSERT_FALSE(w.failed());
+  const WorldStats settled = compute_stats(w);
+  run_seconds(w, 1.0);
+  const WorldStats later = compute_stats(w);
+  EXPECT_LT(later.max_speed, 0.05f);
+  EXPECT_GT(later.density_samples, 300u);
+  EXPECT_LT(later.density_error_mean, 0.05);
+  // The surface does not creep: the top of the fluid stays where it settled.
+  EXPECT_NEAR(later.materials[0].max.y, settled.materials[0].max.y, 0.01f);
+}
+
+// Outermost particle in each of 36 directions from the centre: (max - min) / max.
+double outline_spread(const World& w) {
+  double cx = 0, cy = 0;
+  const size_t n = w.particle_count();
+  for (size_t i = 0; i < n; ++i) {
+    cx += w.x()[i];
+    cy += w.y()[i];
+  }
+  cx /= n;
+  cy /= n;
+  std::vector<double> reach(36, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = w.x()[i] - cx, dy = w.y()[i] - cy;
+    const int bin = std::min(35, static_cast<int>((std::atan2(dy, dx) + M_PI) / (2 * M_PI) * 36));
+    reach[bin] = std::max(reach[bin], std::hypot(dx, dy));
+  }
+  const auto [lo, hi] = std::minmax_element(reach.begin(), reach.end());
+  return (*hi - *lo) / *hi;
+}
+
+TEST(FluidBehaviour, ZeroGravitySquareBecomesRound) {
+  World w = world_from_scene("zero_g_drop");
+  EXPECT_GT(outline_spread(w), 0.25);  // a square: the corners are 41% further out
+  run_seconds(w, 2.5);
+  ASSERT_FALSE(w.failed());
+  EXPECT_LT(outline_spread(w), 0.10);
+}
+
+// Width of a block of fluid released on the floor after a while.
+float spread_width(float viscosity_linear) {
+  WorldConfig c = make_config(3.0f, 1.0f);
+  c.materials[0].viscosity_linear = viscosity_linear;
+  add_rectangle(c, 0, 1.3f, 0.0f, 1.7f, 0.4f);
+  World w(c);
+  run_seconds(w, 0.5);
+  EXPECT_FALSE(w.failed());
+  const WorldStats st = compute_stats(w, {0});
+  return st.materials[0].max.x - st.materials[0].min.x;
+}
+
+TEST(FluidBehaviour, HigherViscositySpreadsADropMoreSlowly) {
+  const float water = spread_width(0.0005f);
+  const float viscous = spread_width(0.05f);
+  const float honey = spread_width(1.0f);
+  EXPECT_GT(water, 0.8f);             // the 0.4 m block did spread
+  EXPECT_LT(viscous, water);          // a more viscous one less
+  EXPECT_LT(honey, viscous - 0.15f);  // and a honey-like one much less
+}
+
+TEST(FluidBehaviour, TwoFluidsTurnOver) {
+  World w = world_from_scene("two_fluids");
+  const int oil = material_index("oil"), water = material_index("water");
+  EXPECT_LT(material_center(w, oil).y, material_center(w, water).y);  // starts wrong way up
+  run_seconds(w, 6.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
+}
+
+TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
+  World w = world_from_scene("three_layers");
+  const int oil = material_index("oil"), water = material_index("water"),
+            mercury = material_index("mercury");
+  run_seconds(w, 6.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  EXPECT_LT(material_center(w, mercury).y, material_center(w, water).y);
+  EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
+}
+
+TEST(FluidBehaviour, TenSecondDamBreakStaysHealthy) {
+  World w = world_from_scene("dam_break");
+  const size_t n = w.particle_count();
+  run_seconds(w, 10.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  const WorldStats st = compute_stats(w);
+  EXPECT_EQ(st.nan_count, 0u);
+  EXPECT_EQ(st.outside_count, 0u);
+  EXPECT_EQ(st.particles, n);
+  EXPECT_LT(st.max_speed, 1.0f);  // and it has come to rest
+}
+
+}  // namespace
+}  // namespace ooze::test

@@ -1,0 +1,94 @@
+// The cell grid finds exactly the pairs a brute-force search finds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "sim/neighbour_grid.hpp"
+
+namespace {
+
+using Pairs = std::set<std::pair<uint32_t, uint32_t>>;
+
+Pairs grid_pairs(const std::vector<float>& x, const std::vector<float>& y, float w, float h,
+                 float radius) {
+  ooze::detail::NeighbourGrid grid;
+  grid.configure(w, h, radius);
+  std::vector<uint32_t> order;
+  grid.sort(x.data(), y.data(), x.size(), order);
+  std::vector<float> sx(x.size()), sy(y.size());
+  for (size_t k = 0; k < x.size(); ++k) {
+    sx[k] = x[order[k]];
+    sy[k] = y[order[k]];
+  }
+  // The sort is by cell, stable, and every particle's cell is the one it lies in.
+  for (size_t k = 0; k < x.size(); ++k) {
+    EXPECT_EQ(grid.particle_cell(k), grid.cell_of(sx[k], sy[k]));
+    if (k > 0) {
+      EXPECT_LE(grid.particle_cell(k - 1), grid.particle_cell(k));
+      if (grid.particle_cell(k - 1) == grid.particle_cell(k)) {
+        EXPECT_LT(order[k - 1], order[k]);
+      }
+    }
+  }
+  Pairs pairs;
+  for (size_t i = 0; i < x.size(); ++i)
+    grid.for_each_neighbour_range(grid.particle_cell(i), [&](uint32_t b, uint32_t e) {
+      for (uint32_t j = b; j < e; ++j) {
+        if (j == i) continue;
+        const float dx = sx[j] - sx[i], dy = sy[j] - sy[i];
+        if (dx * dx + dy * dy < radius * radius) pairs.insert({order[i], order[j]});
+      }
+    });
+  return pairs;
+}
+
+Pairs brute_pairs(const std::vector<float>& x, const std::vector<float>& y, float radius) {
+  Pairs pairs;
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = 0; j < x.size(); ++j) {
+      if (i == j) continue;
+      const float dx = x[j] - x[i], dy = y[j] - y[i];
+      if (dx * dx + dy * dy < radius * radius) pairs.insert({uint32_t(i), uint32_t(j)});
+    }
+  return pairs;
+}
+
+TEST(NeighbourGrid, MatchesBruteForceOnRandomParticles) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> ux(0.0f, 1.3f), uy(0.0f, 0.7f);
+  std::vector<float> x(3000), y(3000);
+  for (size_t i = 0; i < x.size(); ++i) {
+    x[i] = ux(rng);
+    y[i] = uy(rng);
+  }
+  const Pairs expected = brute_pairs(x, y, 0.05f);
+  EXPECT_GT(expected.size(), 10000u);
+  EXPECT_EQ(grid_pairs(x, y, 1.3f, 0.7f, 0.05f), expected);
+}
+
+TEST(NeighbourGrid, ParticlesExactlyOnCellEdgesAndDomainBorders) {
+  // A lattice whose spacing is half the cell size puts every other particle
+  // exactly on a cell edge, including the domain's borders at 0 and at the far end.
+  const float cell = 0.0625f;  // exact in binary, so edges are exact
+  std::vector<float> x, y;
+  for (int j = 0; j <= 16; ++j)
+    for (int i = 0; i <= 16; ++i) {
+      x.push_back(i * cell / 2);
+      y.push_back(j * cell / 2);
+    }
+  const float size = 8 * cell;  // particles on the far border sit on the last edge
+  const Pairs expected = brute_pairs(x, y, cell);
+  EXPECT_FALSE(expected.empty());
+  EXPECT_EQ(grid_pairs(x, y, size, size, cell), expected);
+}
+
+TEST(NeighbourGrid, ParticlesOutsideTheDomainAreClampedIntoBorderCells) {
+  std::vector<float> x = {-0.01f, 0.0f, 1.005f, 0.99f}, y = {0.5f, 0.5f, 0.5f, 0.5f};
+  const Pairs expected = brute_pairs(x, y, 0.05f);
+  EXPECT_EQ(grid_pairs(x, y, 1.0f, 1.0f, 0.05f), expected);
+}
+
+}  // namespace

@@ -1,0 +1,81 @@
+// Sources emit at their rate up to their limit, particles die at their
+// lifetime, drains remove what enters them, and the particle cap holds.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+Source water_source(float rate) {
+  Source s;
+  s.position = {0.5f, 0.8f};
+  s.direction = {0, -1};
+  s.speed = 1.0f;
+  s.rate = rate;
+  s.material = material_index("water");
+  return s;
+}
+
+TEST(Sources, EmitAtTheirRate) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  c.sources.push_back(water_source(300));
+  World w(c);
+  run_seconds(w, 1.0);
+  EXPECT_NEAR(static_cast<double>(w.particle_count()), 300.0, 1.0);
+}
+
+TEST(Sources, StopAtTheirLimit) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  c.sources.push_back(water_source(600));
+  c.sources[0].limit = 100;
+  World w(c);
+  run_seconds(w, 1.0);
+  EXPECT_EQ(w.particle_count(), 100u);
+}
+
+TEST(Sources, ParticlesDieAtTheirLifetime) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  c.sources.push_back(water_source(300));
+  c.sources[0].lifetime = 0.5f;
+  World w(c);
+  run_seconds(w, 1.5);
+  // Only the last half second's particles are alive.
+  EXPECT_NEAR(static_cast<double>(w.particle_count()), 150.0, 3.0);
+}
+
+TEST(Drains, RemoveWhatEntersThem) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 0.3f, 0.3f);
+  const size_t before = c.particles.size();
+  Drain d;
+  d.shape = Drain::Shape::kCircle;
+  d.center = {0.15f, 0.15f};
+  d.radius = 0.05f;
+  c.drains.push_back(d);
+  World w(c);
+  run_seconds(w, 0.5);
+  EXPECT_LT(w.particle_count(), before);
+  for (size_t i = 0; i < w.particle_count(); ++i)
+    EXPECT_GT(std::hypot(w.x()[i] - 0.15f, w.y()[i] - 0.15f), 0.04f);
+}
+
+TEST(ParticleCap, StopsEmissionAndIsReportedOnce) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  c.settings.particle_cap = 120;
+  c.sources.push_back(water_source(600));
+  World w(c);
+  std::vector<std::string> messages;
+  for (int k = 0; k < 60; ++k) {
+    w.step();
+    for (auto& m : w.take_messages())
+      messages.push_back(m);
+  }
+  EXPECT_EQ(w.particle_count(), 120u);
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_NE(messages[0].find("cap of 120"), std::string::npos);
+  EXPECT_EQ(w.add_particles({{{0.5f, 0.5f}, {}, 0}}), 0u);
+}
+
+}  // namespace
+}  // namespace ooze::test

@@ -1,0 +1,104 @@
+// Save, load and continue is bit-identical to an uninterrupted run; bad files
+// are refused with a clear message.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+WorldConfig busy_config() {
+  WorldConfig c = make_config(2.0f, 1.5f);
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 0.5f, 0.6f);
+  add_rectangle(c, material_index("slime"), 1.2f, 0.0f, 1.5f, 0.4f);
+  Source src;
+  src.position = {1.0f, 1.2f};
+  src.material = material_index("oil");
+  src.rate = 300;
+  src.lifetime = 0.5f;
+  src.spread = 0.4f;
+  c.sources.push_back(src);
+  Drain drain;
+  drain.center = {1.9f, 0.1f};
+  drain.half_extents = {0.1f, 0.1f};
+  c.drains.push_back(drain);
+  Obstacle peg;
+  peg.shape = Obstacle::Shape::kCircle;
+  peg.center = {0.8f, 0.2f};
+  peg.radius = 0.08f;
+  c.obstacles.push_back(peg);
+  return c;
+}
+
+TEST(StateFile, SaveLoadAndContinueGivesTheSameHash) {
+  World straight(busy_config());
+  for (int k = 0; k < 40; ++k)
+    straight.step();
+
+  World first(busy_config());
+  for (int k = 0; k < 20; ++k)
+    first.step();
+  std::stringstream file;
+  first.save(file);
+  World resumed = World::load(file);
+  EXPECT_EQ(resumed.state_hash(), first.state_hash());
+  EXPECT_EQ(resumed.time(), first.time());
+  resumed.set_threads(1);  // and the thread count does not matter either
+  for (int k = 0; k < 20; ++k)
+    resumed.step();
+  EXPECT_GT(resumed.spring_count(), 0u);
+  EXPECT_EQ(resumed.step_count(), straight.step_count());
+  EXPECT_EQ(resumed.state_hash(), straight.state_hash());
+}
+
+std::string saved_bytes() {
+  World w(busy_config());
+  w.step();
+  std::stringstream file;
+  w.save(file);
+  return file.str();
+}
+
+std::string load_error(const std::string& bytes) {
+  std::stringstream in(bytes);
+  try {
+    World::load(in);
+  } catch (const StateFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StateFile, RefusesAFileThatIsNotAState) {
+  EXPECT_NE(load_error("{\"domain\": {}}").find("not an Ooze state file"), std::string::npos);
+  EXPECT_NE(load_error("").find("not an Ooze state file"), std::string::npos);
+}
+
+TEST(StateFile, RefusesAnotherFormatVersion) {
+  std::string bytes = saved_bytes();
+  bytes[8] = 99;
+  EXPECT_NE(load_error(bytes).find("version 99"), std::string::npos);
+}
+
+TEST(StateFile, RefusesADamagedOrTruncatedFile) {
+  std::string bytes = saved_bytes();
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x40;
+  EXPECT_NE(load_error(flipped).find("damaged"), std::string::npos);
+  EXPECT_NE(load_error(bytes.substr(0, bytes.size() - 5)).find("damaged"), std::string::npos);
+  EXPECT_NE(load_error(bytes.substr(0, 15)).find("damaged"), std::string::npos);
+}
+
+TEST(StateFile, LoadFileNamesThePath) {
+  try {
+    World::load_file("/nonexistent/state.bin");
+    FAIL();
+  } catch (const StateFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/state.bin"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ooze::test
