@@ -10,3 +10,11 @@ target_compile_definitions(ooze_tests PRIVATE
   OOZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ooze_tests ooze)
 gtest_discover_tests(ooze_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# cmake --install and find_package(ooze) from another project. Not under the
+# sanitizers: the consumer would need their runtime flags too.
+if(NOT OOZE_SANITIZE)
+  add_test(NAME Install.FindPackageFromAnotherProject
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 300)
+endif()

@@ -206,7 +206,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"bad_material",
                  "{\"domain\": {\"width\": 1, \"height\": 1},\n \"blocks\": [{\"shape\": "
                  "\"circle\", \"material\": \"lava\", \"center\": [0.5, 0.5], \"radius\": 0.1}]}",
-                 "2:45: blocks[0].material: unknown material \"lava\""}),
+                 "2:45: blocks[0].material: unknown material \"lava\""},
+        BadScene{"spacing",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"h\": 0.05, \"spacing\": 0.06}",
+                 "2:24: spacing: must be < h (0.05), got 0.06"},
+        BadScene{"polygon",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"blocks\": [{\"shape\": "
+                 "\"polygon\", \"material\": \"water\", \"vertices\": [[0.1, 0.1], [0.5, 0.5]]}]}",
+                 "2:67: blocks[0].vertices: a polygon needs at least 3 vertices, got 2"},
+        BadScene{"duplicate",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"materials\": [{\"name\": "
+                 "\"goo\"}, {\"name\": \"goo\"}]}",
+                 "2:42: materials[1].name: duplicate material name \"goo\""},
+        BadScene{"self_cohesion",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"cohesion\": [{\"materials\": "
+                 "[\"oil\", \"oil\"], \"value\": 0.5}]}",
+                 "2:29: cohesion[0].materials: a material cannot have cohesion with itself"},
+        BadScene{"zero_direction",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"sources\": [{\"material\": "
+                 "\"water\", \"position\": [0.5, 0.5], \"direction\": [0, 0]}]}",
+                 "2:73: sources[0].direction: must not be zero"},
+        BadScene{"missing", "{\"domain\": {\"width\": 1}}",
+                 "1:12: domain: missing required key \"height\""}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST_F(Cli, ABadOverrideNamesTheFlag) {
