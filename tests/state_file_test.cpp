@@ -2,6 +2,7 @@
 // are refused with a clear message.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <sstream>
 
 #include "test_support.hpp"
@@ -89,6 +90,28 @@ TEST(StateFile, RefusesADamagedOrTruncatedFile) {
   EXPECT_NE(load_error(flipped).find("damaged"), std::string::npos);
   EXPECT_NE(load_error(bytes.substr(0, bytes.size() - 5)).find("damaged"), std::string::npos);
   EXPECT_NE(load_error(bytes.substr(0, 15)).find("damaged"), std::string::npos);
+}
+
+// Rewrites the checksum after a change, as a forged (not damaged) file would.
+std::string with_valid_checksum(std::string bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 20; i + 8 < bytes.size(); ++i) {
+    h ^= static_cast<unsigned char>(bytes[i]);
+    h *= 1099511628211ull;
+  }
+  std::memcpy(&bytes[bytes.size() - 8], &h, 8);
+  return bytes;
+}
+
+TEST(StateFile, RefusesAForgedFileWithAnImpossibleValue) {
+  std::string bytes = saved_bytes();
+  EXPECT_EQ(load_error(with_valid_checksum(bytes)), "");  // the checksum is computed right
+  // The material spring mode of "water" (the first material) sits after its
+  // name, its colour and the five floats before it: set it to 7.
+  const std::string name = "water";
+  const size_t at = bytes.find(name) + name.size() + sizeof(Color) + 5 * sizeof(float);
+  bytes[at] = 7;
+  EXPECT_NE(load_error(with_valid_checksum(bytes)).find("spring mode"), std::string::npos);
 }
 
 TEST(StateFile, LoadFileNamesThePath) {

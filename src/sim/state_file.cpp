@@ -209,7 +209,13 @@ void serialize(A& ar, detail::WorldState& s) {
   ar.scalar(s.steps);
   ar.scalar(s.last_substeps);
   ar.scalar(s.rng);
-  ar.scalar(s.cap_reported);
+  // A bool as a byte: any other byte value read straight into a bool is undefined.
+  uint8_t cap_reported = s.cap_reported ? 1 : 0;
+  ar.scalar(cap_reported);
+  if constexpr (A::kReading) {
+    if (cap_reported > 1) throw StateFileError("inconsistent state file: flag value");
+    s.cap_reported = cap_reported != 0;
+  }
   detail::Particles& p = s.p;
   ar.array(p.x);
   ar.array(p.y);
@@ -251,6 +257,16 @@ void check_consistency(const detail::WorldState& s) {
   for (const Source& src : s.sources)
     need(src.material >= 0 && static_cast<size_t>(src.material) < s.materials.size(),
          "source material out of range");
+  for (const Material& m : s.materials)
+    need(m.springs == SpringMode::kNone || m.springs == SpringMode::kElastic ||
+             m.springs == SpringMode::kPlastic,
+         "material spring mode");
+  for (const Obstacle& o : s.obstacles)
+    need(o.shape == Obstacle::Shape::kBox || o.shape == Obstacle::Shape::kCircle ||
+             o.shape == Obstacle::Shape::kSegment,
+         "obstacle shape");
+  for (const Drain& d : s.drains)
+    need(d.shape == Drain::Shape::kBox || d.shape == Drain::Shape::kCircle, "drain shape");
   const auto& off = s.springs.offset;
   need(off.size() == n + 1 && off[0] == 0, "spring rows");
   for (size_t i = 0; i < n; ++i)
