@@ -2,6 +2,8 @@
 // lifetime, drains remove what enters them, and the particle cap holds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_support.hpp"
 
 namespace ooze::test {
@@ -75,6 +77,35 @@ TEST(ParticleCap, StopsEmissionAndIsReportedOnce) {
   ASSERT_EQ(messages.size(), 1u);
   EXPECT_NE(messages[0].find("cap of 120"), std::string::npos);
   EXPECT_EQ(w.add_particles({{{0.5f, 0.5f}, {}, 0}}), 0u);
+}
+
+}  // namespace
+}  // namespace ooze::test
+
+namespace ooze::test {
+namespace {
+
+TEST(Eraser, RemovesParticlesInACircleAndTheirSprings) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  add_rectangle(c, material_index("slime"), 0.2f, 0.0f, 0.8f, 0.3f);
+  World w(c);
+  w.step();  // makes the springs
+  const size_t before = w.particle_count();
+  ASSERT_GT(w.spring_count(), before);
+  const size_t removed = w.remove_particles_in_circle({0.5f, 0.1f}, 0.1f);
+  EXPECT_GT(removed, 50u);
+  EXPECT_EQ(w.particle_count(), before - removed);
+  for (size_t i = 0; i < w.particle_count(); ++i)
+    EXPECT_GT(std::hypot(w.x()[i] - 0.5f, w.y()[i] - 0.1f), 0.1f);
+  w.step();
+  ASSERT_FALSE(w.failed());
+  // No spring is left that names a removed particle.
+  std::vector<uint32_t> alive(w.id(), w.id() + w.particle_count());
+  std::sort(alive.begin(), alive.end());
+  for (const World::SpringRecord& sp : w.springs()) {
+    EXPECT_TRUE(std::binary_search(alive.begin(), alive.end(), sp.a));
+    EXPECT_TRUE(std::binary_search(alive.begin(), alive.end(), sp.b));
+  }
 }
 
 }  // namespace

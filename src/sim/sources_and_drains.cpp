@@ -66,8 +66,7 @@ void emit(WorldState& s, float dt) {
 void emit_and_remove(WorldState& s, float dt) {
   emit(s, dt);
   const size_t n = s.n();
-  // New particles start with no springs.
-  s.springs.offset.resize(n + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
+  extend_spring_rows(s);  // new particles start with no springs
   if (s.drains.empty()) {
     // Only lifetimes can remove particles.
     bool any_mortal = false;
@@ -88,25 +87,7 @@ void emit_and_remove(WorldState& s, float dt) {
     }
   }
   if (removed == 0) return;
-  // Drop the removed particles' spring rows; springs pointing at them are
-  // dropped by the next adjustment, which finds no index for their ids.
-  Springs& sp = s.springs;
-  if (sp.stored() > 0) {
-    Springs& next = s.springs_scratch;
-    next.offset.assign(1, 0);
-    next.partner.clear();
-    next.rest.clear();
-    for (size_t i = 0; i < n; ++i) {
-      if (!s.keep[i]) continue;
-      for (uint32_t k = sp.offset[i]; k < sp.offset[i + 1]; ++k) {
-        next.partner.push_back(sp.partner[k]);
-        next.rest.push_back(sp.rest[k]);
-      }
-      next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
-    }
-    std::swap(sp, next);
-  }
-  s.p.compact(s.keep);
+  remove_particles(s, s.keep);
 }
 
 }  // namespace ooze::detail

@@ -282,8 +282,7 @@ void check_consistency(const detail::WorldState& s) {
 void World::save(std::ostream& out) const {
   Writer w;
   detail::WorldState& s = *state_;
-  // Rows for particles added since the last substep.
-  s.springs.offset.resize(s.n() + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
+  detail::extend_spring_rows(s);  // rows for particles added since the last substep
   serialize(w, s);
   const std::string& payload = w.data();
   const uint32_t version = kVersion;

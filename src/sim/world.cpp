@@ -164,6 +164,34 @@ float lattice_sum_linear(const WorldState& s) {
   return sum;
 }
 
+void extend_spring_rows(WorldState& s) {
+  std::vector<uint32_t>& offset = s.springs.offset;
+  offset.resize(s.n() + 1, offset.empty() ? 0 : offset.back());
+}
+
+void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
+  extend_spring_rows(s);
+  const Springs& sp = s.springs;
+  if (sp.stored() > 0) {
+    Springs& next = s.springs_scratch;
+    next.offset.assign(1, 0);
+    next.partner.clear();
+    next.rest.clear();
+    for (size_t i = 0; i < s.n(); ++i) {
+      if (!keep[i]) continue;
+      next.partner.insert(next.partner.end(), sp.partner.begin() + sp.offset[i],
+                          sp.partner.begin() + sp.offset[i + 1]);
+      next.rest.insert(next.rest.end(), sp.rest.begin() + sp.offset[i],
+                       sp.rest.begin() + sp.offset[i + 1]);
+      next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
+    }
+    std::swap(s.springs, next);
+  }
+  s.p.compact(keep);
+  extend_spring_rows(s);
+  if (sp.stored() == 0) std::fill(s.springs.offset.begin(), s.springs.offset.end(), 0u);
+}
+
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
   for (size_t i = 0; i < s.n(); ++i)
@@ -174,8 +202,7 @@ void rebuild_id_index(WorldState& s) {
 void sort_by_cell(WorldState& s) {
   const size_t n = s.n();
   Springs& sp = s.springs;
-  // Particles added since the last sort have no spring rows yet.
-  sp.offset.resize(n + 1, sp.offset.empty() ? 0 : sp.offset.back());
+  extend_spring_rows(s);
   s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order);
   s.p.permute(s.order, s.scratch);
   if (sp.stored() > 0) {
@@ -497,11 +524,9 @@ size_t World::add_particles(const std::vector<ParticleInit>& particles) {
 
 size_t World::remove_particles_in_circle(Vec2 center, float radius) {
   WorldState& s = *state_;
-  const size_t n = s.n();
-  s.springs.offset.resize(n + 1, s.springs.offset.empty() ? 0 : s.springs.offset.back());
-  s.keep.assign(n, 1);
+  s.keep.assign(s.n(), 1);
   size_t removed = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < s.n(); ++i) {
     const float dx = s.p.x[i] - center.x, dy = s.p.y[i] - center.y;
     if (dx * dx + dy * dy <= radius * radius) {
       s.keep[i] = 0;
@@ -509,17 +534,7 @@ size_t World::remove_particles_in_circle(Vec2 center, float radius) {
     }
   }
   if (removed == 0) return 0;
-  detail::Springs next;
-  for (size_t i = 0; i < n; ++i) {
-    if (!s.keep[i]) continue;
-    for (uint32_t k = s.springs.offset[i]; k < s.springs.offset[i + 1]; ++k) {
-      next.partner.push_back(s.springs.partner[k]);
-      next.rest.push_back(s.springs.rest[k]);
-    }
-    next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
-  }
-  s.springs = std::move(next);
-  s.p.compact(s.keep);
+  detail::remove_particles(s, s.keep);
   detail::rebuild_id_index(s);
   return removed;
 }

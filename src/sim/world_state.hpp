@@ -109,6 +109,11 @@ struct WorldState {
 float lattice_sum_linear(const WorldState& s);
 // Recomputes MaterialConstants, pair tables and obstacle shapes from the definition.
 void rebuild_derived(WorldState& s);
+// Gives particles added since the last substep (no springs yet) their empty rows.
+void extend_spring_rows(WorldState& s);
+// Removes the particles whose keep[i] == 0, with their spring rows; springs that
+// point at them are dropped by the next adjustment, which finds no index for them.
+void remove_particles(WorldState& s, const std::vector<uint8_t>& keep);
 // Rebuilds index_of_id from the current particle order.
 void rebuild_id_index(WorldState& s);
 
