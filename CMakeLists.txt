@@ -15,6 +15,7 @@ option(OOZE_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(box2d 2.4 REQUIRED)
 
 set(OOZE_WARNINGS -Wall -Wextra)
 if(OOZE_SANITIZE)
@@ -33,7 +34,7 @@ add_library(ooze::ooze_sim ALIAS ooze_sim)
 target_include_directories(ooze_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ooze_sim PUBLIC Threads::Threads)
+target_link_libraries(ooze_sim PUBLIC Threads::Threads PRIVATE box2d::box2d)
 target_compile_options(ooze_sim PRIVATE ${OOZE_WARNINGS})
 if(OOZE_HAS_MARCH_NATIVE)
   target_compile_options(ooze_sim PRIVATE -march=native)

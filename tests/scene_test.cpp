@@ -232,6 +232,91 @@ TEST(SceneLoad, SegmentObstacleAndBoxDrain) {
   EXPECT_FLOAT_EQ(*s.config.obstacles[0].stickiness, 5.0f);
 }
 
+TEST(SceneBodies, EachShapeLoadsIntoABodyDef) {
+  const Scene s = parse_ok(R"({"domain": {"width": 3, "height": 2},
+  "bodies": [
+    {"name": "crate", "shape": "box", "size": [0.4, 0.2], "position": [1, 1], "angle": 0.5,
+     "velocity": [1, -2], "angular_velocity": 3, "density": 800, "friction": 0.7,
+     "restitution": 0.5, "particle_friction": 0.2, "stickiness": 4},
+    {"shape": "circle", "radius": 0.15, "position": [2, 1.5]},
+    {"name": "wedge", "shape": "polygon", "position": [2.5, 0.5], "dynamic": false,
+     "vertices": [[0, 0], [0, 0.3], [0.2, 0.3], [0.3, 0]]}
+  ]})");
+  ASSERT_EQ(s.config.bodies.size(), 3u);
+  const BodyDef& box = s.config.bodies[0];
+  EXPECT_EQ(box.name, "crate");
+  EXPECT_EQ(box.shape, BodyDef::Shape::kBox);
+  EXPECT_FLOAT_EQ(box.half_extents.x, 0.2f);
+  EXPECT_FLOAT_EQ(box.half_extents.y, 0.1f);
+  EXPECT_FLOAT_EQ(box.position.x, 1.0f);
+  EXPECT_FLOAT_EQ(box.position.y, 1.0f);
+  EXPECT_FLOAT_EQ(box.angle, 0.5f);
+  EXPECT_FLOAT_EQ(box.linear_velocity.x, 1.0f);
+  EXPECT_FLOAT_EQ(box.linear_velocity.y, -2.0f);
+  EXPECT_FLOAT_EQ(box.angular_velocity, 3.0f);
+  EXPECT_FLOAT_EQ(box.density, 800.0f);
+  EXPECT_FLOAT_EQ(box.friction, 0.7f);
+  EXPECT_FLOAT_EQ(box.restitution, 0.5f);
+  EXPECT_TRUE(box.dynamic);
+  ASSERT_TRUE(box.particle_friction.has_value());
+  EXPECT_FLOAT_EQ(*box.particle_friction, 0.2f);
+  ASSERT_TRUE(box.stickiness.has_value());
+  EXPECT_FLOAT_EQ(*box.stickiness, 4.0f);
+  EXPECT_TRUE(box.vertices.empty());
+
+  // Every default.
+  const BodyDef& ball = s.config.bodies[1];
+  const BodyDef defaults;
+  EXPECT_EQ(ball.name, "body1");
+  EXPECT_EQ(ball.shape, BodyDef::Shape::kCircle);
+  EXPECT_FLOAT_EQ(ball.radius, 0.15f);
+  EXPECT_FLOAT_EQ(ball.position.x, 2.0f);
+  EXPECT_FLOAT_EQ(ball.position.y, 1.5f);
+  EXPECT_FLOAT_EQ(ball.angle, 0.0f);
+  EXPECT_FLOAT_EQ(ball.linear_velocity.x, 0.0f);
+  EXPECT_FLOAT_EQ(ball.linear_velocity.y, 0.0f);
+  EXPECT_FLOAT_EQ(ball.angular_velocity, 0.0f);
+  EXPECT_FLOAT_EQ(ball.density, 500.0f);
+  EXPECT_FLOAT_EQ(ball.friction, 0.4f);
+  EXPECT_FLOAT_EQ(ball.restitution, 0.1f);
+  EXPECT_FLOAT_EQ(ball.density, defaults.density);
+  EXPECT_FLOAT_EQ(ball.friction, defaults.friction);
+  EXPECT_FLOAT_EQ(ball.restitution, defaults.restitution);
+  EXPECT_TRUE(ball.dynamic);
+  EXPECT_FALSE(ball.particle_friction.has_value());
+  EXPECT_FALSE(ball.stickiness.has_value());
+
+  // Given clockwise, stored counter-clockwise from the same first vertex.
+  const BodyDef& wedge = s.config.bodies[2];
+  EXPECT_EQ(wedge.name, "wedge");
+  EXPECT_EQ(wedge.shape, BodyDef::Shape::kPolygon);
+  EXPECT_FALSE(wedge.dynamic);
+  const std::vector<std::pair<float, float>> ccw = {{0, 0}, {0.3f, 0}, {0.2f, 0.3f}, {0, 0.3f}};
+  ASSERT_EQ(wedge.vertices.size(), ccw.size());
+  for (std::size_t i = 0; i < ccw.size(); ++i) {
+    EXPECT_FLOAT_EQ(wedge.vertices[i].x, ccw[i].first) << i;
+    EXPECT_FLOAT_EQ(wedge.vertices[i].y, ccw[i].second) << i;
+  }
+  // Bodies make no particles.
+  EXPECT_TRUE(s.config.particles.empty());
+}
+
+TEST(SceneBodies, CounterClockwiseKeptAndStraightVerticesAllowed) {
+  // Counter-clockwise stays as given; the straight vertex [0, -0.1] is allowed.
+  const Scene s = parse_ok(minimal(R"("bodies": [{"shape": "polygon", "position": [1, 1],
+    "vertices": [[-0.1, -0.1], [0, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]}])"));
+  ASSERT_EQ(s.config.bodies.size(), 1u);
+  const auto& v = s.config.bodies[0].vertices;
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_FLOAT_EQ(v[1].x, 0.0f);
+  EXPECT_FLOAT_EQ(v[3].y, 0.1f);
+  // Touching the walls is inside; a rotated box is checked by its corners.
+  EXPECT_EQ(parse_ok(minimal(R"("bodies": [{"shape": "box", "size": [0.2, 0.4],
+    "position": [0.1, 0.2]}, {"shape": "circle", "radius": 1, "position": [2, 1]}])"))
+                .config.bodies.size(),
+            2u);
+}
+
 // ---- malformed scenes ---------------------------------------------------
 
 TEST(SceneErrors, SyntaxErrorHasLineAndColumn) {
@@ -509,6 +594,154 @@ TEST(SceneErrors, ManyProblemsAreAllReported) {
   EXPECT_EQ(got, expected);
 }
 
+// ---- malformed bodies ---------------------------------------------------
+
+// A scene with one body, written on its own line (line 2, from column 14).
+std::string one_body(const std::string& body) {
+  return "{\"domain\": {\"width\": 3, \"height\": 2},\n  \"bodies\": [" + body + "]}";
+}
+
+TEST(SceneBodyErrors, NonConvexPolygon) {
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.4, 0], [0.4, 0.4], [0.2, 0.1], [0, 0.4]]})")),
+            "test.json:3:17: bodies[0].vertices: vertex 3 is reflex (a body polygon must be "
+            "convex)");
+  // Clockwise, the same vertex is reflex.
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0, 0.4], [0.2, 0.1], [0.4, 0.4], [0.4, 0]]})")),
+            "test.json:3:17: bodies[0].vertices: vertex 2 is reflex (a body polygon must be "
+            "convex)");
+  // A bow tie is caught as not simple.
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.4, 0.2], [0.4, 0], [0, 0.4]]})")),
+            "test.json:3:17: bodies[0].vertices: edges 0 and 2 cross (the polygon must be "
+            "simple)");
+}
+
+TEST(SceneBodyErrors, DegeneratePolygons) {
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.4, 0]]})")),
+            "test.json:3:17: bodies[0].vertices: a polygon needs at least 3 vertices, got 2");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.1, 0], [0.2, 0]]})")),
+            "test.json:3:17: bodies[0].vertices: the polygon has zero area");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.4, 0], [0.4, 0.002], [0.4, 0.4]]})")),
+            "test.json:3:17: bodies[0].vertices: vertices 1 and 2 are 0.002 m apart; a body's "
+            "vertices must be at least 0.005 m apart");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.4, 0], [0.2, 0.001]]})")),
+            "test.json:3:17: bodies[0].vertices: the polygon is 0.001 m thick at its thinnest; a "
+            "body must be at least 0.005 m across");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [1, 1],
+    "vertices": [[0, 0], [0.1, 0], [0.2, 0.05], [0.25, 0.1], [0.25, 0.2], [0.2, 0.25],
+                 [0.1, 0.3], [0, 0.3], [-0.05, 0.2]]})")),
+            "test.json:3:17: bodies[0].vertices: a body polygon has at most 8 vertices, got 9");
+}
+
+TEST(SceneBodyErrors, ZeroSizeAndRadius) {
+  EXPECT_EQ(error_of(one_body(R"({"shape": "box", "size": [0.2, 0], "position": [1, 1]})")),
+            "test.json:2:45: bodies[0].size[1]: must be > 0, got 0");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "circle", "radius": 0, "position": [1, 1]})")),
+            "test.json:2:44: bodies[0].radius: must be > 0, got 0");
+}
+
+TEST(SceneBodyErrors, BodyOutsideTheDomain) {
+  // The box's centre is inside, but turned by 45 degrees its corner is not.
+  EXPECT_EQ(
+      error_of(one_body(
+          R"({"shape": "box", "size": [0.4, 0.4], "position": [0.25, 1], "angle": 0.785398})")),
+      "test.json:2:14: bodies[0]: lies outside the domain [0, 3] x [0, 2]: it spans "
+      "[-0.03284, 0.5328] x [0.7172, 1.283]");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "circle", "radius": 0.2, "position": [1, 1.9]})")),
+            "test.json:2:14: bodies[0]: lies outside the domain [0, 3] x [0, 2]: it spans "
+            "[0.8, 1.2] x [1.7, 2.1]");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "polygon", "position": [2.9, 1],
+    "vertices": [[0, 0], [0.2, 0], [0, 0.2]]})")),
+            "test.json:2:14: bodies[0]: lies outside the domain [0, 3] x [0, 2]: it spans "
+            "[2.9, 3.1] x [1, 1.2]");
+}
+
+TEST(SceneBodyErrors, MissingShapeOrPosition) {
+  EXPECT_EQ(error_of(one_body(R"({"size": [0.2, 0.2], "position": [1, 1]})")),
+            "test.json:2:14: bodies[0]: missing required key \"shape\"");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "circle", "radius": 0.2})")),
+            "test.json:2:14: bodies[0]: missing required key \"position\"");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "box", "position": [1, 1]})")),
+            "test.json:2:14: bodies[0]: missing required key \"size\"");
+  EXPECT_EQ(error_of(one_body(R"({"shape": "triangle", "position": [1, 1]})")),
+            "test.json:2:24: bodies[0].shape: must be one of \"box\", \"circle\" or \"polygon\", "
+            "got string \"triangle\"");
+}
+
+TEST(SceneBodyErrors, UnknownKeyAndKeyOfAnotherShape) {
+  EXPECT_EQ(error_of(one_body(
+                R"({"shape": "box", "size": [0.2, 0.2], "position": [1, 1], "densty": 800})")),
+            "test.json:2:71: bodies[0]: unknown key \"densty\" (did you mean \"density\"?)");
+  EXPECT_EQ(error_of(one_body(
+                R"({"shape": "box", "size": [0.2, 0.2], "position": [1, 1], "radius": 0.1})")),
+            "test.json:2:71: bodies[0]: key \"radius\" does not apply to a box body");
+}
+
+TEST(SceneBodyErrors, WrongTypeForDynamic) {
+  EXPECT_EQ(error_of(one_body(
+                R"({"shape": "circle", "radius": 0.1, "position": [1, 1], "dynamic": "false"})")),
+            "test.json:2:80: bodies[0].dynamic: must be true or false, got string \"false\"");
+  EXPECT_EQ(
+      error_of(one_body(R"({"shape": "circle", "radius": 0.1, "position": [1, 1], "dynamic": 0})")),
+      "test.json:2:80: bodies[0].dynamic: must be true or false, got 0");
+  // A static body never moves, so a velocity is a mistake.
+  EXPECT_EQ(error_of(one_body(R"({"shape": "circle", "radius": 0.1, "position": [1, 1],
+    "dynamic": false, "velocity": [1, 0]})")),
+            "test.json:3:23: bodies[0]: key \"velocity\" does not apply to a static body "
+            "(\"dynamic\": false)");
+}
+
+TEST(SceneBodyErrors, DuplicateBodyNames) {
+  const std::string text = R"({"domain": {"width": 3, "height": 2},
+  "bodies": [
+    {"name": "crate", "shape": "circle", "radius": 0.1, "position": [1, 1]},
+    {"name": "crate", "shape": "circle", "radius": 0.1, "position": [2, 1]}
+  ]})";
+  EXPECT_EQ(error_of(text),
+            "test.json:4:14: bodies[1].name: duplicate body name \"crate\" (also bodies[0])");
+  // A given name may not take the default name of an unnamed body.
+  EXPECT_EQ(error_of(R"({"domain": {"width": 3, "height": 2},
+  "bodies": [
+    {"shape": "circle", "radius": 0.1, "position": [1, 1]},
+    {"name": "body0", "shape": "circle", "radius": 0.1, "position": [2, 1]}
+  ]})"),
+            "test.json:4:14: bodies[1].name: duplicate body name \"body0\" (also the default "
+            "name of bodies[0], which has no \"name\")");
+  EXPECT_EQ(
+      error_of(one_body(R"({"name": "", "shape": "circle", "radius": 0.1, "position": [1, 1]})")),
+      "test.json:2:23: bodies[0].name: must not be empty");
+}
+
+TEST(SceneBodyErrors, RangesOfTheBodyFields) {
+  EXPECT_EQ(error_of(one_body(
+                R"({"shape": "circle", "radius": 0.1, "position": [1, 1], "density": -500})")),
+            "test.json:2:80: bodies[0].density: must be > 0, got -500");
+  const std::string text = R"({"domain": {"width": 3, "height": 2},
+  "bodies": [{"shape": "circle", "radius": 0.1, "position": [1, 1],
+              "friction": 1.5, "restitution": -0.1, "particle_friction": 2, "stickiness": -1,
+              "angle": "up"}]})";
+  const auto issues = issues_of(text);
+  std::vector<std::string> got;
+  for (const auto& i : issues)
+    got.push_back(i.format());
+  const std::vector<std::string> expected = {
+      "test.json:3:27: bodies[0].friction: must be in [0, 1], got 1.5",
+      "test.json:3:47: bodies[0].restitution: must be in [0, 1], got -0.1",
+      "test.json:3:74: bodies[0].particle_friction: must be in [0, 1], got 2",
+      "test.json:3:91: bodies[0].stickiness: must be >= 0, got -1",
+      "test.json:4:24: bodies[0].angle: must be a number, got string \"up\"",
+  };
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(error_of(minimal("\"bodies\": {\"shape\": \"box\"}")),
+            "test.json:1:49: bodies: must be an array, got an object");
+}
+
 // ---- overrides ----------------------------------------------------------
 
 TEST(SceneOverrides, GravityAndMaterialField) {
@@ -529,6 +762,42 @@ TEST(SceneOverrides, GravityAndMaterialField) {
   const Scene i = parse_ok(kPool, {"blocks.0.velocity=[0,-1]", "sources.tap.rate=7"});
   EXPECT_FLOAT_EQ(i.config.particles.front().velocity.y, -1.0f);
   EXPECT_FLOAT_EQ(i.config.sources[0].rate, 7.0f);
+}
+
+TEST(SceneOverrides, BodyByName) {
+  const std::string text = R"({"domain": {"width": 3, "height": 2},
+  "bodies": [
+    {"name": "crate", "shape": "box", "size": [0.2, 0.2], "position": [1, 1]},
+    {"name": "ball", "shape": "circle", "radius": 0.1, "position": [2, 1]}
+  ]})";
+  const Scene s = parse_ok(text, {"bodies.crate.density=800", "bodies.ball.dynamic=false",
+                                  "bodies.1.position=[2.5,1.5]"});
+  ASSERT_EQ(s.config.bodies.size(), 2u);
+  EXPECT_FLOAT_EQ(s.config.bodies[0].density, 800.0f);
+  EXPECT_FLOAT_EQ(s.config.bodies[1].density, 500.0f);
+  EXPECT_FALSE(s.config.bodies[1].dynamic);
+  EXPECT_FLOAT_EQ(s.config.bodies[1].position.x, 2.5f);
+  EXPECT_EQ(error_of(text, {"bodies.crate.density=-1"}),
+            "--set bodies.crate.density=-1: bodies[0].density: must be > 0, got -1");
+  EXPECT_EQ(error_of(text, {"bodies.crate.position=[2.95,1]"}),
+            "test.json:3:5: bodies[0]: lies outside the domain [0, 3] x [0, 2]: it spans [2.85, "
+            "3.05] x [0.9, 1.1]");
+  // An unnamed body answers to its default name.
+  const Scene u =
+      parse_ok(minimal(R"("bodies": [{"shape": "circle", "radius": 0.1, "position": [1, 1]},
+    {"shape": "circle", "radius": 0.1, "position": [2, 1]}])"),
+               {"bodies.body1.density=700"});
+  ASSERT_EQ(u.config.bodies.size(), 2u);
+  EXPECT_FLOAT_EQ(u.config.bodies[0].density, 500.0f);
+  EXPECT_FLOAT_EQ(u.config.bodies[1].density, 700.0f);
+  EXPECT_EQ(error_of(text, {"bodies.body1.density=800"}),
+            "--set bodies.body1.density=800: bodies: no element is named \"body1\"");
+  EXPECT_EQ(error_of(text, {"bodies.box.density=800"}),
+            "--set bodies.box.density=800: bodies: no element is named \"box\"");
+  // The built-in scenes' bodies are named for this.
+  const Scene f = load_scene("floating_boxes", {"bodies.box_050.density=900"});
+  ASSERT_EQ(f.config.bodies.size(), 3u);
+  EXPECT_FLOAT_EQ(f.config.bodies[1].density, 900.0f);
 }
 
 TEST(SceneOverrides, BadValueNamesTheOverride) {
@@ -641,6 +910,39 @@ TEST(SceneBuiltins, EveryBuiltinParses) {
     EXPECT_EQ(find_builtin_scene(scenes[i].name), &scenes[i]);
   }
   EXPECT_EQ(find_builtin_scene("no_such_scene_xyz"), nullptr);
+}
+
+TEST(SceneBuiltins, BodyScenesHaveTheirBodies) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"floating_boxes", {"box_030", "box_050", "box_070"}},
+      {"sinking_box", {"anchor"}},
+      {"plank", {"plank"}},
+      {"box_splash", {"crate"}},
+      {"interface_float", {"cork"}},
+      {"dam_break_obstacle", {"pillar", "crate"}},
+  };
+  for (const auto& [name, bodies] : expected) {
+    SCOPED_TRACE(name);
+    try {
+      const Scene s = load_scene(name);
+      std::vector<std::string> names;
+      for (const BodyDef& b : s.config.bodies)
+        names.push_back(b.name);
+      EXPECT_EQ(names, bodies);
+      EXPECT_GT(s.config.particles.size(), 0u);
+      EXPECT_LT(s.config.particles.size(), 6000u);
+    } catch (const SceneLoadError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  const Scene d = load_scene("dam_break_obstacle");
+  ASSERT_EQ(d.config.bodies.size(), 2u);
+  EXPECT_FALSE(d.config.bodies[0].dynamic);
+  EXPECT_TRUE(d.config.bodies[1].dynamic);
+  const Scene f = load_scene("floating_boxes");
+  ASSERT_EQ(f.config.bodies.size(), 3u);
+  EXPECT_FLOAT_EQ(f.config.bodies[2].density, 700.0f);
+  EXPECT_FLOAT_EQ(f.config.bodies[2].position.y, 0.65f);
 }
 
 }  // namespace

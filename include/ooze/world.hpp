@@ -44,6 +44,15 @@ struct UserForce {
   float strength = 0.0f;
 };
 
+// A rigid body's current state.
+struct BodyState {
+  BodyDef def;                    // as defined (its pose and velocity fields are the initial ones)
+  Vec2 position;                  // body origin, m
+  float angle = 0;                // radians
+  Vec2 linear_velocity;           // of the centre of mass, m/s
+  float angular_velocity = 0;     // rad/s
+};
+
 // Why a run stopped: a NaN or a particle faster than settings.blowup_speed.
 struct Failure {
   int64_t step = 0;  // the step (1-based) in which it was detected
@@ -95,6 +104,12 @@ class World {
   const std::vector<Obstacle>& obstacles() const;
   const std::vector<Source>& sources() const;
   const std::vector<Drain>& drains() const;
+  // Rigid bodies (Box2D), in definition order.
+  const std::vector<BodyState>& bodies() const;
+  // Axis-aligned bounds of a body at its current pose.
+  void body_bounds(size_t index, Vec2* min, Vec2* max) const;
+  // Adds a body now (the sandbox's B and C keys); returns its index.
+  size_t add_body(const BodyDef& body);
   float cohesion(int a, int b) const;
   // Particle mass of a material: density * spacing^2, kg per metre of depth.
   float particle_mass(int material) const;

@@ -28,6 +28,31 @@ struct Obstacle {
   std::optional<float> stickiness;
 };
 
+// A rigid body, simulated by Box2D and coupled to the particles both ways
+// (Clavet et al. 2005 Alg. 6; docs/MODEL.md section 13). Density is in kg/m^3
+// with the world's 1 m depth, so a body's mass is density * area.
+struct BodyDef {
+  enum class Shape { kBox, kCircle, kPolygon };
+  std::string name;
+  Shape shape = Shape::kBox;
+  Vec2 half_extents{0.1f, 0.1f};  // box, m
+  float radius = 0.1f;            // circle, m
+  // Polygon: convex, counter-clockwise, 3 to 8 vertices, relative to position
+  // (the body origin); the solver recentres nothing.
+  std::vector<Vec2> vertices;
+  Vec2 position;                  // m
+  float angle = 0.0f;             // radians
+  Vec2 linear_velocity;           // m/s
+  float angular_velocity = 0.0f;  // rad/s
+  float density = 500.0f;         // kg/m^3
+  float friction = 0.4f;          // body-body and body-wall (Box2D)
+  float restitution = 0.1f;       // body-body and body-wall (Box2D)
+  bool dynamic = true;            // false: static, never moves
+  // Per-body overrides of the particle materials' wet friction and stickiness.
+  std::optional<float> particle_friction;
+  std::optional<float> stickiness;
+};
+
 // Emits particles at a rate, through a nozzle of some width, with random spread.
 struct Source {
   std::string name;
@@ -97,6 +122,7 @@ struct WorldConfig {
   std::vector<Obstacle> obstacles;
   std::vector<Source> sources;
   std::vector<Drain> drains;
+  std::vector<BodyDef> bodies;
   std::vector<ParticleInit> particles;
   int threads = 0;  // 0 = all hardware threads; never changes results
 };

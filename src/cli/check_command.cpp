@@ -27,10 +27,10 @@ Runner add_check_command(CLI::App& app) {
       const WorldSettings& set = s.config.settings;
       std::printf(
           "%s: ok: %zu particles, materials: %s; domain %g x %g m, h %g m, %zu sources, %zu "
-          "drains, %zu obstacles\n",
+          "drains, %zu obstacles, %zu bodies\n",
           scene->c_str(), s.config.particles.size(), mats.empty() ? "none" : mats.c_str(),
           set.width, set.height, set.h, s.config.sources.size(), s.config.drains.size(),
-          s.config.obstacles.size());
+          s.config.obstacles.size(), s.config.bodies.size());
       return kExitOk;
     } catch (const SceneLoadError& e) {
       for (const SceneIssue& issue : e.issues())

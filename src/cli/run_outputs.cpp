@@ -48,7 +48,21 @@ void write_report(const std::string& path, const World& world, const std::vector
                     {"min", vec(m.min)},
                     {"max", vec(m.max)}});
   r["materials"] = mats;
-  r["bodies"] = nlohmann::json::array();
+  nlohmann::json bodies = nlohmann::json::array();
+  for (size_t k = 0; k < world.bodies().size(); ++k) {
+    const BodyState& b = world.bodies()[k];
+    Vec2 lo, hi;
+    world.body_bounds(k, &lo, &hi);
+    bodies.push_back({{"name", b.def.name},
+                      {"density", b.def.density},
+                      {"dynamic", b.def.dynamic},
+                      {"position", vec(b.position)},
+                      {"angle", b.angle},
+                      {"linear_velocity", vec(b.linear_velocity)},
+                      {"angular_velocity", b.angular_velocity},
+                      {"aabb", {{"min", vec(lo)}, {"max", vec(hi)}}}});
+  }
+  r["bodies"] = bodies;
   if (world.failed()) {
     const Failure& f = world.failure();
     r["failure"] = {{"step", f.step}, {"reason", f.reason}, {"particle_ids", f.particle_ids}};
@@ -69,6 +83,9 @@ StatsWriter::StatsWriter(const std::string& path, const World& world,
     for (const char* col : {"count", "com_x", "com_y", "min_x", "max_x", "min_y", "max_y"})
       out_ << "," << n << "." << col;
   }
+  for (const BodyState& b : world.bodies())
+    for (const char* col : {"x", "y", "angle"})
+      out_ << "," << b.def.name << "." << col;
   out_ << "\n";
 }
 
@@ -81,6 +98,10 @@ void StatsWriter::write_row(const World& world) {
   for (const MaterialStats& m : st.materials) {
     std::snprintf(buf, sizeof buf, ",%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", m.count,
                   m.center_of_mass.x, m.center_of_mass.y, m.min.x, m.max.x, m.min.y, m.max.y);
+    out_ << buf;
+  }
+  for (const BodyState& b : world.bodies()) {
+    std::snprintf(buf, sizeof buf, ",%.6g,%.6g,%.6g", b.position.x, b.position.y, b.angle);
     out_ << buf;
   }
   out_ << "\n";

@@ -157,6 +157,14 @@ std::optional<std::string> ValueReader::string(const Json& v, const std::string&
   return v.get<std::string>();
 }
 
+std::optional<bool> ValueReader::boolean(const Json& v, const std::string& path) {
+  if (!v.is_boolean()) {
+    log_.at_value(path, "must be true or false" + got(v));
+    return std::nullopt;
+  }
+  return v.get<bool>();
+}
+
 std::optional<std::string> ValueReader::choice(const Json& v, const std::string& path,
                                                const std::vector<std::string>& choices) {
   if (!v.is_string()) {
@@ -248,6 +256,11 @@ std::optional<int64_t> ObjectReader::integer(const std::string& key, Range range
 std::optional<std::string> ObjectReader::string(const std::string& key) {
   const Json* v = get(key);
   return v ? reader_.string(*v, path(key)) : std::nullopt;
+}
+
+std::optional<bool> ObjectReader::boolean(const std::string& key) {
+  const Json* v = get(key);
+  return v ? reader_.boolean(*v, path(key)) : std::nullopt;
 }
 
 std::optional<std::string> ObjectReader::choice(const std::string& key,

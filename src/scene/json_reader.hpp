@@ -58,6 +58,8 @@ class ValueReader {
   // An integral number >= 0, up to 2^64 - 1.
   std::optional<uint64_t> unsigned_integer(const Json& v, const std::string& path);
   std::optional<std::string> string(const Json& v, const std::string& path);
+  // true or false (not 0, 1 or "true").
+  std::optional<bool> boolean(const Json& v, const std::string& path);
   // One of choices; anything else is reported with a did-you-mean.
   std::optional<std::string> choice(const Json& v, const std::string& path,
                                     const std::vector<std::string>& choices);
@@ -103,6 +105,7 @@ class ObjectReader {
   std::optional<double> number(const std::string& key, Range range = {});
   std::optional<int64_t> integer(const std::string& key, Range range = {});
   std::optional<std::string> string(const std::string& key);
+  std::optional<bool> boolean(const std::string& key);
   std::optional<std::string> choice(const std::string& key,
                                     const std::vector<std::string>& choices);
   std::optional<Vec2> vec2(const std::string& key);

@@ -69,7 +69,12 @@ bool apply_one(Json& doc, const std::vector<std::string>& segments, const Json& 
         std::size_t matches = 0;
         for (std::size_t i = 0; i < node->size(); ++i) {
           const Json& e = (*node)[i];
-          if (e.is_object() && e.contains("name") && e["name"] == seg) {
+          // An unnamed body answers to its default name, body<index>.
+          const bool named =
+              e.is_object() &&
+              (e.contains("name") ? e["name"] == seg
+                                  : path == "bodies" && seg == "body" + std::to_string(i));
+          if (named) {
             if (matches++ == 0) index = i;
           }
         }

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "block_lattice.hpp"
+#include "body_geometry.hpp"
 #include "suggest.hpp"
 
 namespace ooze::scene_impl {
@@ -22,7 +23,7 @@ namespace {
 const std::vector<std::string> kTopKeys = {
     "name",     "description", "domain",       "gravity", "time_step",    "substeps",
     "h",        "spacing",     "particle_cap", "seed",    "blowup_speed", "materials",
-    "cohesion", "blocks",      "sources",      "drains",  "obstacles"};
+    "cohesion", "blocks",      "sources",      "drains",  "obstacles",    "bodies"};
 
 struct FloatField {
   const char* key;
@@ -107,6 +108,7 @@ class SceneReader {
     read_sources(top.get("sources"));
     read_drains(top.get("drains"));
     read_obstacles(top.get("obstacles"));
+    read_bodies(top.get("bodies"));
     top.finish();
 
     scene_.used_materials.assign(used_.begin(), used_.end());
@@ -485,7 +487,7 @@ class SceneReader {
         if (center && radius && spacing_ok_)
           lattice = circle_lattice(point(*center), *radius, spacing_, budget());
       } else if (shape == "polygon") {
-        if (auto vertices = read_vertices(o)) {
+        if (auto vertices = read_vertices(o, 0, polygon_problem)) {
           if (spacing_ok_) lattice = polygon_lattice(*vertices, spacing_, budget());
         }
       }
@@ -527,7 +529,11 @@ class SceneReader {
                                        : WorldSettings{}.particle_cap);
   }
 
-  std::optional<std::vector<Point>> read_vertices(ObjectReader& o) {
+  // The "vertices" of a polygon, checked by problem_of (which returns "" for
+  // a good polygon); max_count 0 is no limit.
+  std::optional<std::vector<Point>> read_vertices(
+      ObjectReader& o, std::size_t max_count,
+      std::string (*problem_of)(const std::vector<Point>&)) {
     const Json* v = o.require("vertices");
     if (!v) return std::nullopt;
     const std::string path = o.path("vertices");
@@ -539,6 +545,11 @@ class SceneReader {
       log_.at_value(path, "a polygon needs at least 3 vertices, got " + std::to_string(v->size()));
       return std::nullopt;
     }
+    if (max_count > 0 && v->size() > max_count) {
+      log_.at_value(path, "a body polygon has at most " + std::to_string(max_count) +
+                              " vertices, got " + std::to_string(v->size()));
+      return std::nullopt;
+    }
     std::vector<Point> points;
     bool ok = true;
     for (std::size_t i = 0; i < v->size(); ++i) {
@@ -547,7 +558,7 @@ class SceneReader {
       ok = ok && p.has_value();
     }
     if (!ok) return std::nullopt;
-    const std::string problem = polygon_problem(points);
+    const std::string problem = problem_of(points);
     if (!problem.empty()) {
       log_.at_value(path, problem);
       return std::nullopt;
@@ -699,6 +710,125 @@ class SceneReader {
         ob.stickiness = static_cast<float>(*s);
       o.finish();
       scene_.config.obstacles.push_back(ob);
+    }
+  }
+
+  // ---- bodies ------------------------------------------------------------
+
+  void read_bodies(const Json* v) {
+    if (!v || !values_.expect_array(*v, "bodies")) return;
+    static const std::vector<ShapeKeys> shapes = {
+        {"box", {"size"}}, {"circle", {"radius"}}, {"polygon", {"vertices"}}};
+    struct Name {
+      std::string name;
+      std::string path;  // of the "name" value, or of the body for a default name
+      bool given = false;
+    };
+    std::vector<Name> names;
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const std::string path = element_path("bodies", i);
+      ObjectReader o(
+          values_, (*v)[i], path,
+          {"name", "shape", "position", "angle", "velocity", "angular_velocity", "density",
+           "friction", "restitution", "dynamic", "particle_friction", "stickiness"});
+      if (!o.ok()) continue;
+      BodyDef b;
+      b.name = "body" + std::to_string(i);
+      if (o.get("name")) {
+        if (auto name = o.string("name")) {
+          if (name->empty()) {
+            log_.at_value(o.path("name"), "must not be empty");
+          } else {
+            b.name = *name;
+            names.push_back({*name, o.path("name"), true});
+          }
+        }
+      } else {
+        names.push_back({b.name, path, false});
+      }
+
+      const std::string shape = read_shape(o, shapes, "body");
+      // The shape's outline relative to the body origin (a circle: its radius).
+      std::optional<std::vector<Point>> outline;
+      std::optional<double> radius;
+      if (shape == "box") {
+        b.shape = BodyDef::Shape::kBox;
+        if (auto size = read_size(o)) {
+          b.half_extents = *size * 0.5f;
+          const double hx = b.half_extents.x, hy = b.half_extents.y;
+          outline = std::vector<Point>{{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
+        }
+      } else if (shape == "circle") {
+        b.shape = BodyDef::Shape::kCircle;
+        if (auto r = o.required_number("radius", Range::positive())) {
+          b.radius = static_cast<float>(*r);
+          radius = b.radius;
+        }
+      } else if (shape == "polygon") {
+        b.shape = BodyDef::Shape::kPolygon;
+        if (auto vertices = read_vertices(o, kMaxBodyVertices, convex_polygon_problem)) {
+          outline = counter_clockwise(std::move(*vertices));
+          for (const Point& p : *outline)
+            b.vertices.push_back({static_cast<float>(p.x), static_cast<float>(p.y)});
+        }
+      }
+
+      const auto position = o.required_vec2("position");
+      if (position) b.position = *position;
+      bool angle_ok = true;
+      if (o.get("angle")) {
+        const auto angle = o.number("angle");
+        angle_ok = angle.has_value();
+        if (angle) b.angle = static_cast<float>(*angle);
+      }
+      if (auto x = o.number("density", Range::positive())) b.density = static_cast<float>(*x);
+      if (auto x = o.number("friction", Range::unit())) b.friction = static_cast<float>(*x);
+      if (auto x = o.number("restitution", Range::unit())) b.restitution = static_cast<float>(*x);
+      if (auto x = o.number("particle_friction", Range::unit()))
+        b.particle_friction = static_cast<float>(*x);
+      if (auto x = o.number("stickiness", Range::non_negative()))
+        b.stickiness = static_cast<float>(*x);
+      if (auto dynamic = o.boolean("dynamic")) b.dynamic = *dynamic;
+      if (b.dynamic) {
+        if (auto vel = o.vec2("velocity")) b.linear_velocity = *vel;
+        if (auto w = o.number("angular_velocity")) b.angular_velocity = static_cast<float>(*w);
+      } else {
+        // A static body never moves: a velocity would be silently ignored.
+        for (const char* key : {"velocity", "angular_velocity"})
+          if (o.get(key))
+            log_.at_key(o.path(key), std::string("key \"") + key +
+                                         "\" does not apply to a static body (\"dynamic\": "
+                                         "false)");
+      }
+      o.finish();
+
+      if (domain_ok_ && position && angle_ok && (outline || radius)) {
+        const Point at = point(*position);
+        const Extent e =
+            radius ? Extent{{at.x - *radius, at.y - *radius}, {at.x + *radius, at.y + *radius}}
+                   : placed_extent(*outline, at, b.angle);
+        if (!inside_domain(e.min) || !inside_domain(e.max))
+          log_.at_value(path, "lies outside " + domain_text() + ": it spans [" +
+                                  short_number(e.min.x) + ", " + short_number(e.max.x) + "] x [" +
+                                  short_number(e.min.y) + ", " + short_number(e.max.y) + "]");
+      }
+      scene_.config.bodies.push_back(std::move(b));
+    }
+
+    // Names are unique, default ones included (--set finds a body by name).
+    std::map<std::string, const Name*> first;
+    for (const Name& n : names)
+      if (n.given) first.emplace(n.name, &n);
+    for (const Name& n : names) {
+      const auto it = first.find(n.name);
+      if (it == first.end() || it->second == &n) continue;
+      if (n.given)
+        log_.at_value(n.path, "duplicate body name \"" + n.name + "\" (also " +
+                                  parent_path(it->second->path) + ")");
+      else
+        log_.at_value(it->second->path, "duplicate body name \"" + n.name +
+                                            "\" (also the default name of " + n.path +
+                                            ", which has no \"name\")");
     }
   }
 

@@ -18,7 +18,7 @@ namespace ooze {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: rigid bodies
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {
@@ -176,6 +176,35 @@ void serialize(A& ar, Drain& d) {
 }
 
 template <class A>
+void serialize(A& ar, BodyState& b) {
+  BodyDef& d = b.def;
+  ar.string(d.name);
+  ar.scalar(d.shape);
+  ar.scalar(d.half_extents);
+  ar.scalar(d.radius);
+  ar.array(d.vertices);
+  ar.scalar(d.position);
+  ar.scalar(d.angle);
+  ar.scalar(d.linear_velocity);
+  ar.scalar(d.angular_velocity);
+  ar.scalar(d.density);
+  ar.scalar(d.friction);
+  ar.scalar(d.restitution);
+  uint8_t dynamic = d.dynamic ? 1 : 0;
+  ar.scalar(dynamic);
+  if constexpr (A::kReading) {
+    if (dynamic > 1) throw StateFileError("inconsistent state file: flag value");
+    d.dynamic = dynamic != 0;
+  }
+  optional_float(ar, d.particle_friction);
+  optional_float(ar, d.stickiness);
+  ar.scalar(b.position);
+  ar.scalar(b.angle);
+  ar.scalar(b.linear_velocity);
+  ar.scalar(b.angular_velocity);
+}
+
+template <class A>
 void serialize(A& ar, detail::WorldState& s) {
   WorldSettings& set = s.settings;
   ar.scalar(set.width);
@@ -204,6 +233,9 @@ void serialize(A& ar, detail::WorldState& s) {
   ar.count(s.drains);
   for (Drain& d : s.drains)
     serialize(ar, d);
+  ar.count(s.bodies);
+  for (BodyState& b : s.bodies)
+    serialize(ar, b);
   ar.scalar(s.next_id);
   ar.scalar(s.time);
   ar.scalar(s.steps);
@@ -267,6 +299,15 @@ void check_consistency(const detail::WorldState& s) {
          "obstacle shape");
   for (const Drain& d : s.drains)
     need(d.shape == Drain::Shape::kBox || d.shape == Drain::Shape::kCircle, "drain shape");
+  for (const BodyState& b : s.bodies) {
+    need(b.def.shape == BodyDef::Shape::kBox || b.def.shape == BodyDef::Shape::kCircle ||
+             b.def.shape == BodyDef::Shape::kPolygon,
+         "body shape");
+    need(b.def.density > 0 && b.def.half_extents.x > 0 && b.def.half_extents.y > 0 &&
+             b.def.radius > 0 && b.def.vertices.size() <= 8,
+         "body definition");
+    need(b.def.shape != BodyDef::Shape::kPolygon || b.def.vertices.size() >= 3, "body polygon");
+  }
   const auto& off = s.springs.offset;
   need(off.size() == n + 1 && off[0] == 0, "spring rows");
   for (size_t i = 0; i < n; ++i)

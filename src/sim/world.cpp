@@ -18,6 +18,7 @@
 #include <fstream>
 #include <limits>
 
+#include "body_engine.hpp"
 #include "world_state.hpp"
 
 namespace ooze {
@@ -149,6 +150,8 @@ void rebuild_derived(WorldState& s) {
     }
     s.shapes.push_back(shape);
   }
+  s.body_shapes.clear();
+  for (const BodyState& b : s.bodies) s.body_shapes.emplace_back(b.def, r_c);
   s.grid.configure(set.width, set.height, h);
 }
 
@@ -227,6 +230,32 @@ void sort_by_cell(WorldState& s) {
 
 namespace {
 
+void validate_body(const BodyDef& b) {
+  auto need = [&](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("body \"" + b.name + "\": " + what);
+  };
+  need(b.density > 0 && std::isfinite(b.density), "density must be > 0");
+  need(b.friction >= 0 && b.restitution >= 0, "friction and restitution must be >= 0");
+  switch (b.shape) {
+    case BodyDef::Shape::kBox:
+      need(b.half_extents.x > 0 && b.half_extents.y > 0, "box size must be > 0");
+      break;
+    case BodyDef::Shape::kCircle:
+      need(b.radius > 0, "radius must be > 0");
+      break;
+    case BodyDef::Shape::kPolygon: {
+      const size_t n = b.vertices.size();
+      need(n >= 3 && n <= 8, "a polygon needs 3 to 8 vertices");
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 e0 = b.vertices[(i + 1) % n] - b.vertices[i];
+        const Vec2 e1 = b.vertices[(i + 2) % n] - b.vertices[(i + 1) % n];
+        need(cross(e0, e1) > 0, "a polygon must be convex and counter-clockwise");
+      }
+      break;
+    }
+  }
+}
+
 void validate(const WorldConfig& c) {
   const WorldSettings& s = c.settings;
   auto need = [](bool ok, const std::string& what) {
@@ -249,6 +278,7 @@ void validate(const WorldConfig& c) {
   for (const Source& src : c.sources)
     need(src.material >= 0 && src.material < static_cast<int>(c.materials.size()),
          "source material out of range");
+  for (const BodyDef& b : c.bodies) validate_body(b);
   for (const Cohesion& k : c.cohesion)
     need(k.a >= 0 && k.b >= 0 && k.a < static_cast<int>(c.materials.size()) &&
              k.b < static_cast<int>(c.materials.size()),
@@ -269,6 +299,8 @@ World::World(const WorldConfig& config) : World() {
   s.sources = config.sources;
   s.source_state.assign(s.sources.size(), {});
   s.drains = config.drains;
+  for (const BodyDef& def : config.bodies)
+    s.bodies.push_back({def, def.position, def.angle, def.linear_velocity, def.angular_velocity});
   const size_t nm = s.nmat();
   s.cohesion.assign(nm * nm, 1.0f);
   for (const Cohesion& k : config.cohesion) {
@@ -316,6 +348,10 @@ int choose_substeps(const WorldState& s) {
   float source_speed = 0;
   for (const Source& src : s.sources)
     source_speed = std::max(source_speed, src.speed);
+  for (size_t k = 0; k < s.bodies.size(); ++k)
+    source_speed = std::max(source_speed, length(s.bodies[k].linear_velocity) +
+                                              std::fabs(s.bodies[k].angular_velocity) *
+                                                  s.body_shapes[k].reach());
   const float speed =
       std::sqrt(v2) + length(set.gravity) * set.time_step + wave + source_speed +
       length(s.user_force.active ? Vec2{s.user_force.strength, 0} : Vec2{}) * set.time_step;
@@ -372,6 +408,10 @@ bool substep(WorldState& s, float dt) {
     StageTimer t(s, Stage::kRelaxation);
     relax_density(s, dt);
   }
+  if (!s.bodies.empty()) {
+    StageTimer t(s, Stage::kBodies);
+    couple_bodies(s, dt);
+  }
   {
     StageTimer t(s, Stage::kCollisions);
     resolve_collisions(s, dt);
@@ -388,6 +428,8 @@ void World::step() {
   if (s.failed) return;
   const int n = choose_substeps(s);
   const float dt = s.settings.time_step / static_cast<float>(n);
+  // Box2D is rebuilt from the body states every step (body_engine.hpp says why).
+  if (!s.bodies.empty()) s.engine = std::make_unique<detail::BodyEngine>(s);
   for (int k = 0; k < n; ++k) {
     const bool ok = substep(s, dt);
     s.time += dt;
@@ -396,6 +438,10 @@ void World::step() {
       s.failure.step = s.steps + 1;
       break;
     }
+  }
+  if (s.engine) {
+    s.engine->read_back(s.bodies);
+    s.engine.reset();
   }
   s.last_substeps = n;
   ++s.steps;
@@ -463,6 +509,33 @@ const std::vector<Source>& World::sources() const {
 }
 const std::vector<Drain>& World::drains() const {
   return state_->drains;
+}
+const std::vector<BodyState>& World::bodies() const {
+  return state_->bodies;
+}
+
+void World::body_bounds(size_t index, Vec2* min, Vec2* max) const {
+  const BodyState& b = state_->bodies.at(index);
+  if (b.def.shape == BodyDef::Shape::kCircle) {
+    *min = b.position - Vec2{b.def.radius, b.def.radius};
+    *max = b.position + Vec2{b.def.radius, b.def.radius};
+    return;
+  }
+  *min = {1e30f, 1e30f};
+  *max = {-1e30f, -1e30f};
+  for (const Vec2& v : detail::body_polygon(b.def)) {
+    const Vec2 w = b.position + rotate(v, b.angle);
+    *min = {std::min(min->x, w.x), std::min(min->y, w.y)};
+    *max = {std::max(max->x, w.x), std::max(max->y, w.y)};
+  }
+}
+
+size_t World::add_body(const BodyDef& body) {
+  detail::validate_body(body);
+  WorldState& s = *state_;
+  s.bodies.push_back({body, body.position, body.angle, body.linear_velocity, body.angular_velocity});
+  s.body_shapes.emplace_back(body, s.collision_radius);
+  return s.bodies.size() - 1;
 }
 float World::cohesion(int a, int b) const {
   return state_->pair_cohesion(a, b);
@@ -592,6 +665,12 @@ uint64_t World::state_hash() const {
   f.array(s.p.material);
   f.array(s.springs.partner);
   f.array(s.springs.rest);
+  for (const BodyState& b : s.bodies) {
+    f.bytes(&b.position, sizeof b.position);
+    f.bytes(&b.angle, sizeof b.angle);
+    f.bytes(&b.linear_velocity, sizeof b.linear_velocity);
+    f.bytes(&b.angular_velocity, sizeof b.angular_velocity);
+  }
   return f.h;
 }
 

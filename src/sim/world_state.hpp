@@ -7,12 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "body_shape.hpp"
 #include "neighbour_grid.hpp"
 #include "ooze/thread_pool.hpp"
 #include "ooze/world.hpp"
 #include "particles.hpp"
 
 namespace ooze::detail {
+
+class BodyEngine;
 
 // Per-material solver constants derived from a Material, h and the spacing
 // (the SI-to-solver conversions of docs/MODEL.md section 3).
@@ -57,6 +60,7 @@ struct WorldState {
   std::vector<Drain> drains;
 
   // Dynamic state (saved).
+  std::vector<BodyState> bodies;
   Particles p;
   Springs springs;
   uint32_t next_id = 0;
@@ -69,6 +73,7 @@ struct WorldState {
   Failure failure;
 
   // Transient inputs and outputs (not saved).
+  std::unique_ptr<BodyEngine> engine;  // Box2D, rebuilt from `bodies` every step
   UserForce user_force;
   std::vector<std::string> messages;
   int threads = 0;
@@ -82,6 +87,7 @@ struct WorldState {
   // Attraction factor of a pair: cohesion(a, b) * min(tension_a, tension_b).
   std::vector<float> pair_attraction;
   std::vector<ObstacleShape> shapes;
+  std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
   float rest_density = 1, rest_near_density = 1;
   int rest_neighbours = 0;
   float collision_radius = 0;
@@ -169,6 +175,7 @@ void predict_positions(WorldState& s, float dt);           // forces.cpp
 void adjust_springs(WorldState& s, float dt);              // springs.cpp
 void apply_spring_displacements(WorldState& s, float dt);  // springs.cpp
 void relax_density(WorldState& s, float dt);               // density_relaxation.cpp
+void couple_bodies(WorldState& s, float dt);               // body_coupling.cpp
 void resolve_collisions(WorldState& s, float dt);          // collisions.cpp
 // x += disp and corr += disp: the position corrections of springs, relaxation
 // and collisions are summed apart from the positions, so that the velocity
