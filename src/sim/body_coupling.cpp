@@ -40,10 +40,12 @@ Pose pose_of(const b2Body* body) {
 }
 Vec2 to_local(const Pose& q, Vec2 p) {
   const Vec2 r = p - q.position;
-  return {q.cosine_sine.x * r.x + q.cosine_sine.y * r.y, -q.cosine_sine.y * r.x + q.cosine_sine.x * r.y};
+  return {q.cosine_sine.x * r.x + q.cosine_sine.y * r.y,
+          -q.cosine_sine.y * r.x + q.cosine_sine.x * r.y};
 }
 Vec2 rotate_out(const Pose& q, Vec2 v) {
-  return {q.cosine_sine.x * v.x - q.cosine_sine.y * v.y, q.cosine_sine.y * v.x + q.cosine_sine.x * v.y};
+  return {q.cosine_sine.x * v.x - q.cosine_sine.y * v.y,
+          q.cosine_sine.y * v.x + q.cosine_sine.x * v.y};
 }
 
 struct Contact {
@@ -57,14 +59,17 @@ void couple_bodies(WorldState& s, float dt) {
   if (s.bodies.empty()) return;
   BodyEngine& engine = *s.engine;
   std::vector<Pose> before(engine.size());
-  for (size_t k = 0; k < engine.size(); ++k) before[k] = pose_of(engine.body(k));
+  for (size_t k = 0; k < engine.size(); ++k)
+    before[k] = pose_of(engine.body(k));
   engine.step(dt);
 
   const float r_c = s.collision_radius;
   float stick_reach = 0;
-  for (const MaterialConstants& m : s.mc) stick_reach = std::max(stick_reach, m.stick_distance);
+  for (const MaterialConstants& m : s.mc)
+    stick_reach = std::max(stick_reach, m.stick_distance);
   std::vector<float> material_mu(s.nmat());
-  for (size_t m = 0; m < s.nmat(); ++m) material_mu[m] = friction_per_substep(s.mc[m].friction, dt);
+  for (size_t m = 0; m < s.nmat(); ++m)
+    material_mu[m] = friction_per_substep(s.mc[m].friction, dt);
   Particles& p = s.p;
   std::vector<uint32_t> candidates;
   std::vector<Contact> contacts;
@@ -75,7 +80,8 @@ void couple_bodies(WorldState& s, float dt) {
     const BodyShape& shape = s.body_shapes[k];
     const Pose now = pose_of(body);
     const Pose& then = before[k];
-    const float body_mu = def.particle_friction ? friction_per_substep(*def.particle_friction, dt) : -1;
+    const float body_mu =
+        def.particle_friction ? friction_per_substep(*def.particle_friction, dt) : -1;
     const float body_stick = def.stickiness ? *def.stickiness : -1;
 
     // Candidates: the grid cells under the body's bounds, grown by how far
@@ -137,7 +143,8 @@ void couple_bodies(WorldState& s, float dt) {
           // Stickiness (6.2): I = -dt k_stick d (1 - d/d_stick) n, applied as dt I.
           const float k_stick = body_stick >= 0 ? body_stick : m.stickiness;
           if (k_stick > 0 && d < m.stick_distance)
-            x += rotate_out(now, n_inside) * (-dt * dt * k_stick * d * (1.0f - d / m.stick_distance));
+            x += rotate_out(now, n_inside) *
+                 (-dt * dt * k_stick * d * (1.0f - d / m.stick_distance));
         }
         contacts[c] = {x - x0, x};
       }

@@ -9,7 +9,9 @@ namespace ooze::detail {
 
 namespace {
 
-b2Vec2 to_b2(Vec2 v) { return {v.x, v.y}; }
+b2Vec2 to_b2(Vec2 v) {
+  return {v.x, v.y};
+}
 
 // Box2D's usual iteration counts; the step is short (a substep), so they suffice.
 constexpr int kVelocityIterations = 8;
@@ -87,7 +89,8 @@ BodyEngine::BodyEngine(const WorldState& s) {
     } else {
       const std::vector<Vec2> vertices = body_polygon(b.def);
       std::vector<b2Vec2> points;
-      for (const Vec2& v : vertices) points.push_back(to_b2(v));
+      for (const Vec2& v : vertices)
+        points.push_back(to_b2(v));
       polygon.Set(points.data(), static_cast<int32>(points.size()));
       fd.shape = &polygon;
     }
@@ -99,7 +102,9 @@ BodyEngine::BodyEngine(const WorldState& s) {
   }
 }
 
-void BodyEngine::step(float dt) { world_->Step(dt, kVelocityIterations, kPositionIterations); }
+void BodyEngine::step(float dt) {
+  world_->Step(dt, kVelocityIterations, kPositionIterations);
+}
 
 void BodyEngine::read_back(std::vector<BodyState>& bodies) const {
   for (size_t k = 0; k < bodies_.size(); ++k) {

@@ -31,10 +31,10 @@ class BodyShape {
 
  private:
   bool circle_ = false;
-  float radius_ = 0;           // circle radius incl. margin
-  float margin_ = 0;           // polygon: a rounded polygon of this radius
-  std::vector<Vec2> vertices_; // polygon, counter-clockwise, without the margin
-  std::vector<Vec2> normals_;  // outward edge normals
+  float radius_ = 0;            // circle radius incl. margin
+  float margin_ = 0;            // polygon: a rounded polygon of this radius
+  std::vector<Vec2> vertices_;  // polygon, counter-clockwise, without the margin
+  std::vector<Vec2> normals_;   // outward edge normals
   float reach_ = 0;
 };
 

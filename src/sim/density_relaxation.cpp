@@ -38,6 +38,9 @@ void relax_density(WorldState& s, float dt) {
   s.pressure_near.resize(n);
   s.disp_x.resize(n);
   s.disp_y.resize(n);
+  find_body_boundaries(s);
+  s.boundary_push_x.resize(n);
+  s.boundary_push_y.resize(n);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
 
@@ -58,6 +61,11 @@ void relax_density(WorldState& s, float dt) {
           rho_near += a * a * a;  // Alg. 2 line 9
         }
       });
+      if (s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
+        const BoundaryTable& t = s.boundary_table;
+        rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
+        rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
+      }
       const MaterialConstants& m = s.mc[mat[i]];
       pressure[i] = m.k * (rho - m.rho0);      // Alg. 2 line 11
       pressure_near[i] = m.k_near * rho_near;  // Alg. 2 line 12
@@ -108,11 +116,24 @@ void relax_density(WorldState& s, float dt) {
           }
         });
       }
+      s.boundary_push_x[i] = s.boundary_push_y[i] = 0;
+      if (s.boundary_body[i] >= 0) {
+        const BoundaryTable& t = s.boundary_table;
+        const float dist = s.boundary_distance[i];
+        float d = dt2 * (p_i * BoundaryTable::lookup(t.push, t.step, dist) +
+                         p_near_i * BoundaryTable::lookup(t.near_push, t.step, dist));
+        d = d < 0 ? d * attraction[mi * nm + mi] : d;
+        s.boundary_push_x[i] = d * s.boundary_nx[i];
+        s.boundary_push_y[i] = d * s.boundary_ny[i];
+        dx_sum += s.boundary_push_x[i];
+        dy_sum += s.boundary_push_y[i];
+      }
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }
   });
   apply_displacements(s);
+  apply_boundary_reactions(s, dt);
 }
 
 }  // namespace ooze::detail

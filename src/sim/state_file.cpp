@@ -18,7 +18,7 @@ namespace ooze {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-constexpr uint32_t kVersion = 2;  // 2: rigid bodies
+constexpr uint32_t kVersion = 2;                     // 2: rigid bodies
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {

@@ -151,7 +151,9 @@ void rebuild_derived(WorldState& s) {
     s.shapes.push_back(shape);
   }
   s.body_shapes.clear();
-  for (const BodyState& b : s.bodies) s.body_shapes.emplace_back(b.def, r_c);
+  for (const BodyState& b : s.bodies)
+    s.body_shapes.emplace_back(b.def, r_c);
+  build_boundary_table(s);
   s.grid.configure(set.width, set.height, h);
 }
 
@@ -278,7 +280,8 @@ void validate(const WorldConfig& c) {
   for (const Source& src : c.sources)
     need(src.material >= 0 && src.material < static_cast<int>(c.materials.size()),
          "source material out of range");
-  for (const BodyDef& b : c.bodies) validate_body(b);
+  for (const BodyDef& b : c.bodies)
+    validate_body(b);
   for (const Cohesion& k : c.cohesion)
     need(k.a >= 0 && k.b >= 0 && k.a < static_cast<int>(c.materials.size()) &&
              k.b < static_cast<int>(c.materials.size()),
@@ -349,9 +352,9 @@ int choose_substeps(const WorldState& s) {
   for (const Source& src : s.sources)
     source_speed = std::max(source_speed, src.speed);
   for (size_t k = 0; k < s.bodies.size(); ++k)
-    source_speed = std::max(source_speed, length(s.bodies[k].linear_velocity) +
-                                              std::fabs(s.bodies[k].angular_velocity) *
-                                                  s.body_shapes[k].reach());
+    source_speed = std::max(source_speed,
+                            length(s.bodies[k].linear_velocity) +
+                                std::fabs(s.bodies[k].angular_velocity) * s.body_shapes[k].reach());
   const float speed =
       std::sqrt(v2) + length(set.gravity) * set.time_step + wave + source_speed +
       length(s.user_force.active ? Vec2{s.user_force.strength, 0} : Vec2{}) * set.time_step;
@@ -533,7 +536,8 @@ void World::body_bounds(size_t index, Vec2* min, Vec2* max) const {
 size_t World::add_body(const BodyDef& body) {
   detail::validate_body(body);
   WorldState& s = *state_;
-  s.bodies.push_back({body, body.position, body.angle, body.linear_velocity, body.angular_velocity});
+  s.bodies.push_back(
+      {body, body.position, body.angle, body.linear_velocity, body.angular_velocity});
   s.body_shapes.emplace_back(body, s.collision_radius);
   return s.bodies.size() - 1;
 }

@@ -17,6 +17,21 @@ namespace ooze::detail {
 
 class BodyEngine;
 
+// Mirror-lattice sums for boundary handling next to bodies, tabulated against
+// the distance d in [0, h] from the surface (body_boundary.cpp).
+struct BoundaryTable {
+  static constexpr int kSize = 64;
+  float step = 0;
+  float density[kSize] = {}, near_density[kSize] = {}, push[kSize] = {}, near_push[kSize] = {};
+  static float lookup(const float* table, float step, float d) {
+    const float u = d / step;
+    const int k = static_cast<int>(u);
+    if (k >= kSize - 1) return 0.0f;
+    const float f = u - static_cast<float>(k);
+    return table[k] + f * (table[k + 1] - table[k]);
+  }
+};
+
 // Per-material solver constants derived from a Material, h and the spacing
 // (the SI-to-solver conversions of docs/MODEL.md section 3).
 struct MaterialConstants {
@@ -88,6 +103,11 @@ struct WorldState {
   std::vector<float> pair_attraction;
   std::vector<ObstacleShape> shapes;
   std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
+  BoundaryTable boundary_table;
+  // Per particle: the nearest body within h/2 (-1: none), the distance to its
+  // surface, the outward normal there, and the mirror displacement given.
+  std::vector<int> boundary_body;
+  std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
   float rest_density = 1, rest_near_density = 1;
   int rest_neighbours = 0;
   float collision_radius = 0;
@@ -175,6 +195,9 @@ void predict_positions(WorldState& s, float dt);           // forces.cpp
 void adjust_springs(WorldState& s, float dt);              // springs.cpp
 void apply_spring_displacements(WorldState& s, float dt);  // springs.cpp
 void relax_density(WorldState& s, float dt);               // density_relaxation.cpp
+void build_boundary_table(WorldState& s);                  // body_boundary.cpp
+void find_body_boundaries(WorldState& s);                  // body_boundary.cpp
+void apply_boundary_reactions(WorldState& s, float dt);    // body_boundary.cpp
 void couple_bodies(WorldState& s, float dt);               // body_coupling.cpp
 void resolve_collisions(WorldState& s, float dt);          // collisions.cpp
 // x += disp and corr += disp: the position corrections of springs, relaxation

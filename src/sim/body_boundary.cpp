@@ -1,0 +1,107 @@
+// Boundary handling next to rigid bodies: the fluid sees the body's side of
+// its neighbourhood as a mirror image of itself (docs/MODEL.md section 13).
+//
+// Without it, a particle next to a body has no neighbours inside the body, so
+// its density is low and double density relaxation pulls it towards the body;
+// the body then extracts it, and that momentum lifts floating bodies far above
+// their Archimedes depth (submerged 0.16 instead of 0.3 for density 300). With
+// it, a particle at distance d from a body's surface adds the kernel sums of
+// the lattice mirrored in the surface (rows at 2d, 2d + s, ... beyond it) to
+// its density and near-density, and gets the mirrored pressure displacement
+// dt^2 (P_i B1(d) + P_near_i B2(d)) n, where B_k sums (1 - q)^k times the
+// normal component over the mirror lattice (each mirror pair counts half, as a
+// fluid pair would). The reaction to that displacement goes to the body: so the
+// body feels the fluid's pressure, and buoyancy follows from it.
+#include <algorithm>
+#include <cmath>
+
+#include "body_engine.hpp"
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+void build_boundary_table(WorldState& s) {
+  const float h = s.settings.h, sp = s.settings.spacing;
+  BoundaryTable& t = s.boundary_table;
+  const int n = BoundaryTable::kSize;
+  t.step = h / (n - 1);
+  const int reach = static_cast<int>(std::ceil(h / sp)) + 1;
+  for (int k = 0; k < n; ++k) {
+    const double d = k * t.step;
+    double a2 = 0, a3 = 0, b1 = 0, b2 = 0;
+    for (int j = 0; j <= reach; ++j) {
+      const double y = 2 * d + j * sp;  // mirror rows beyond the surface
+      for (int i = -reach; i <= reach; ++i) {
+        const double x = i * sp, r = std::sqrt(x * x + y * y);
+        if (r >= h || r <= 0) continue;
+        const double a = 1 - r / h, normal = y / r;
+        a2 += a * a;
+        a3 += a * a * a;
+        b1 += a * normal;
+        b2 += a * a * normal;
+      }
+    }
+    t.density[k] = static_cast<float>(a2);
+    t.near_density[k] = static_cast<float>(a3);
+    t.push[k] = static_cast<float>(b1);
+    t.near_push[k] = static_cast<float>(b2);
+  }
+}
+
+void find_body_boundaries(WorldState& s) {
+  const size_t n = s.n();
+  s.boundary_body.assign(n, -1);
+  s.boundary_distance.resize(n);
+  s.boundary_nx.resize(n);
+  s.boundary_ny.resize(n);
+  if (s.bodies.empty() || !s.engine) return;
+  const float h = s.settings.h, r_c = s.collision_radius;
+  const int nx = s.grid.nx();
+  for (size_t k = 0; k < s.bodies.size(); ++k) {
+    const b2Body* body = s.engine->body(k);
+    const Vec2 pos{body->GetPosition().x, body->GetPosition().y};
+    const float c = std::cos(body->GetAngle()), sn = std::sin(body->GetAngle());
+    const BodyShape& shape = s.body_shapes[k];
+    const float reach = shape.reach() + 2 * h;
+    const uint32_t lo = s.grid.cell_of(pos.x - reach, pos.y - reach);
+    const uint32_t hi = s.grid.cell_of(pos.x + reach, pos.y + reach);
+    for (int row = static_cast<int>(lo) / nx; row <= static_cast<int>(hi) / nx; ++row)
+      for (uint32_t i = s.grid.cell_begin(row * nx + lo % nx);
+           i < s.grid.cell_end(row * nx + hi % nx); ++i) {
+        const Vec2 r{s.p.x[i] - pos.x, s.p.y[i] - pos.y};
+        const Vec2 local{c * r.x + sn * r.y, -sn * r.x + c * r.y};
+        Vec2 nl;
+        // Distance to the body's own surface (the shape is grown by r_c).
+        const float d = std::max(0.0f, shape.distance(local, &nl) + r_c);
+        if (d >= 0.5f * h) continue;  // no mirror row within h
+        if (s.boundary_body[i] >= 0 && s.boundary_distance[i] <= d) continue;
+        s.boundary_body[i] = static_cast<int>(k);
+        s.boundary_distance[i] = d;
+        s.boundary_nx[i] = c * nl.x - sn * nl.y;
+        s.boundary_ny[i] = sn * nl.x + c * nl.y;
+      }
+  }
+}
+
+void apply_boundary_reactions(WorldState& s, float dt) {
+  if (s.bodies.empty() || !s.engine) return;
+  std::vector<b2Vec2> impulse(s.bodies.size(), b2Vec2(0, 0));
+  std::vector<float> angular(s.bodies.size(), 0.0f);
+  const float inv_dt = 1.0f / dt;
+  for (size_t i = 0; i < s.n(); ++i) {
+    const int k = s.boundary_body[i];
+    if (k < 0) continue;
+    const float mass = s.mc[s.p.material[i]].mass;
+    const b2Vec2 j(-mass * s.boundary_push_x[i] * inv_dt, -mass * s.boundary_push_y[i] * inv_dt);
+    const b2Vec2 center = s.engine->body(k)->GetWorldCenter();
+    impulse[k] += j;
+    angular[k] += (s.p.x[i] - center.x) * j.y - (s.p.y[i] - center.y) * j.x;
+  }
+  for (size_t k = 0; k < s.bodies.size(); ++k) {
+    if (!s.bodies[k].def.dynamic) continue;
+    s.engine->body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
+    s.engine->body(k)->ApplyAngularImpulse(angular[k], true);
+  }
+}
+
+}  // namespace ooze::detail
