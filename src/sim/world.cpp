@@ -197,6 +197,23 @@ void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
   if (sp.stored() == 0) std::fill(s.springs.offset.begin(), s.springs.offset.end(), 0u);
 }
 
+size_t remove_particles_inside_body(WorldState& s, size_t k) {
+  const BodyState& b = s.bodies[k];
+  const BodyShape& shape = s.body_shapes[k];
+  s.keep.assign(s.n(), 1);
+  size_t removed = 0;
+  for (size_t i = 0; i < s.n(); ++i) {
+    Vec2 n;
+    const Vec2 local = rotate(Vec2{s.p.x[i], s.p.y[i]} - b.position, -b.angle);
+    if (shape.distance(local, &n) < 0) {
+      s.keep[i] = 0;
+      ++removed;
+    }
+  }
+  if (removed > 0) remove_particles(s, s.keep);
+  return removed;
+}
+
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
   for (size_t i = 0; i < s.n(); ++i)
@@ -318,6 +335,9 @@ World::World(const WorldConfig& config) : World() {
                   std::numeric_limits<float>::infinity());
   s.springs.offset.assign(s.n() + 1, 0);
   detail::rebuild_derived(s);
+  // A body displaces the fluid it is placed in.
+  for (size_t k = 0; k < s.bodies.size(); ++k)
+    detail::remove_particles_inside_body(s, k);
   set_threads(config.threads);
 }
 
@@ -539,6 +559,8 @@ size_t World::add_body(const BodyDef& body) {
   s.bodies.push_back(
       {body, body.position, body.angle, body.linear_velocity, body.angular_velocity});
   s.body_shapes.emplace_back(body, s.collision_radius);
+  detail::remove_particles_inside_body(s, s.bodies.size() - 1);
+  detail::rebuild_id_index(s);
   return s.bodies.size() - 1;
 }
 float World::cohesion(int a, int b) const {

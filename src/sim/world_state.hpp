@@ -140,6 +140,9 @@ void extend_spring_rows(WorldState& s);
 // Removes the particles whose keep[i] == 0, with their spring rows; springs that
 // point at them are dropped by the next adjustment, which finds no index for them.
 void remove_particles(WorldState& s, const std::vector<uint8_t>& keep);
+// Removes the particles inside body k (grown by the collision radius): a body
+// placed in a fluid displaces it. Returns how many.
+size_t remove_particles_inside_body(WorldState& s, size_t k);
 // Rebuilds index_of_id from the current particle order.
 void rebuild_id_index(WorldState& s);
 
