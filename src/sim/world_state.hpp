@@ -7,12 +7,30 @@
 #include <string>
 #include <vector>
 
+#include "body_shape.hpp"
 #include "neighbour_grid.hpp"
 #include "ooze/thread_pool.hpp"
 #include "ooze/world.hpp"
 #include "particles.hpp"
 
 namespace ooze::detail {
+
+class BodyEngine;
+
+// Mirror-lattice sums for boundary handling next to bodies, tabulated against
+// the distance d in [0, h] from the surface (body_boundary.cpp).
+struct BoundaryTable {
+  static constexpr int kSize = 64;
+  float step = 0;
+  float density[kSize] = {}, near_density[kSize] = {}, push[kSize] = {}, near_push[kSize] = {};
+  static float lookup(const float* table, float step, float d) {
+    const float u = d / step;
+    const int k = static_cast<int>(u);
+    if (k >= kSize - 1) return 0.0f;
+    const float f = u - static_cast<float>(k);
+    return table[k] + f * (table[k + 1] - table[k]);
+  }
+};
 
 // Per-material solver constants derived from a Material, h and the spacing
 // (the SI-to-solver conversions of docs/MODEL.md section 3).
@@ -57,6 +75,7 @@ struct WorldState {
   std::vector<Drain> drains;
 
   // Dynamic state (saved).
+  std::vector<BodyState> bodies;
   Particles p;
   Springs springs;
   uint32_t next_id = 0;
@@ -69,6 +88,7 @@ struct WorldState {
   Failure failure;
 
   // Transient inputs and outputs (not saved).
+  std::unique_ptr<BodyEngine> engine;  // Box2D, rebuilt from `bodies` every step
   UserForce user_force;
   std::vector<std::string> messages;
   int threads = 0;
@@ -82,6 +102,12 @@ struct WorldState {
   // Attraction factor of a pair: cohesion(a, b) * min(tension_a, tension_b).
   std::vector<float> pair_attraction;
   std::vector<ObstacleShape> shapes;
+  std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
+  BoundaryTable boundary_table;
+  // Per particle: the nearest body within h/2 (-1: none), the distance to its
+  // surface, the outward normal there, and the mirror displacement given.
+  std::vector<int> boundary_body;
+  std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
   float rest_density = 1, rest_near_density = 1;
   int rest_neighbours = 0;
   float collision_radius = 0;
@@ -114,6 +140,9 @@ void extend_spring_rows(WorldState& s);
 // Removes the particles whose keep[i] == 0, with their spring rows; springs that
 // point at them are dropped by the next adjustment, which finds no index for them.
 void remove_particles(WorldState& s, const std::vector<uint8_t>& keep);
+// Removes the particles inside body k (grown by the collision radius): a body
+// placed in a fluid displaces it. Returns how many.
+size_t remove_particles_inside_body(WorldState& s, size_t k);
 // Rebuilds index_of_id from the current particle order.
 void rebuild_id_index(WorldState& s);
 
@@ -169,6 +198,10 @@ void predict_positions(WorldState& s, float dt);           // forces.cpp
 void adjust_springs(WorldState& s, float dt);              // springs.cpp
 void apply_spring_displacements(WorldState& s, float dt);  // springs.cpp
 void relax_density(WorldState& s, float dt);               // density_relaxation.cpp
+void build_boundary_table(WorldState& s);                  // body_boundary.cpp
+void find_body_boundaries(WorldState& s);                  // body_boundary.cpp
+void apply_boundary_reactions(WorldState& s, float dt);    // body_boundary.cpp
+void couple_bodies(WorldState& s, float dt);               // body_coupling.cpp
 void resolve_collisions(WorldState& s, float dt);          // collisions.cpp
 // x += disp and corr += disp: the position corrections of springs, relaxation
 // and collisions are summed apart from the positions, so that the velocity
