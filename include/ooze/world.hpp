@@ -46,11 +46,11 @@ struct UserForce {
 
 // A rigid body's current state.
 struct BodyState {
-  BodyDef def;                    // as defined (its pose and velocity fields are the initial ones)
-  Vec2 position;                  // body origin, m
-  float angle = 0;                // radians
-  Vec2 linear_velocity;           // of the centre of mass, m/s
-  float angular_velocity = 0;     // rad/s
+  BodyDef def;                 // as defined (its pose and velocity fields are the initial ones)
+  Vec2 position;               // body origin, m
+  float angle = 0;             // radians
+  Vec2 linear_velocity;        // of the centre of mass, m/s
+  float angular_velocity = 0;  // rad/s
 };
 
 // Why a run stopped: a NaN or a particle faster than settings.blowup_speed.
