@@ -23,13 +23,6 @@ namespace ooze::detail {
 
 namespace {
 
-constexpr float kFrictionTimeUnit = 1.0f / 30.0f;  // as for walls (collisions.cpp)
-float friction_per_substep(float mu, float dt) {
-  if (mu <= 0) return 0;
-  if (mu >= 1) return 1;
-  return 1.0f - std::pow(1.0f - mu, dt / kFrictionTimeUnit);
-}
-
 struct Pose {
   Vec2 position;
   Vec2 cosine_sine;  // rotation

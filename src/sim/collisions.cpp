@@ -16,16 +16,6 @@ namespace ooze::detail {
 namespace {
 constexpr size_t kGrain = 4096;
 
-// The paper's friction mu is the fraction of tangential velocity a contact
-// removes per frame of 1/30 s (its time unit, section 7.3). Applied every
-// substep it must be converted, or more substeps would mean more friction.
-constexpr float kFrictionTimeUnit = 1.0f / 30.0f;
-float friction_per_substep(float mu, float dt) {
-  if (mu <= 0) return 0;
-  if (mu >= 1) return 1;
-  return 1.0f - std::pow(1.0f - mu, dt / kFrictionTimeUnit);
-}
-
 // Collision impulse, eq. 9-11: the relative velocity vbar = v_i - v_surface (a
 // static surface here) splits into vbar_n = (vbar . n) n and vbar_t = vbar - vbar_n;
 // the impulse removes all of the inward normal part and the fraction mu of the

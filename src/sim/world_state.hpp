@@ -3,6 +3,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -155,6 +156,16 @@ inline uint64_t next_random(uint64_t& state) {
 }
 inline float random_unit(uint64_t& state) {  // [0, 1)
   return static_cast<float>(next_random(state) >> 40) * (1.0f / 16777216.0f);
+}
+
+// The paper's wet friction mu is the fraction of tangential velocity a contact
+// removes per frame of 1/30 s (its time unit, section 7.3). Applied every
+// substep it must be converted, or more substeps would mean more friction.
+inline float friction_per_substep(float mu, float dt) {
+  constexpr float kFrictionTimeUnit = 1.0f / 30.0f;
+  if (mu <= 0) return 0;
+  if (mu >= 1) return 1;
+  return 1.0f - std::pow(1.0f - mu, dt / kFrictionTimeUnit);
 }
 
 // A fixed direction for a pair of coincident particles, antisymmetric in the
