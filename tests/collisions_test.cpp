@@ -45,8 +45,6 @@ TEST(Collisions, ParticlesInsideObstaclesArePushedOut) {
   c.particles.push_back({{0.41f, 0.38f}, {}, 0});
   World w(c);
   w.step();
-  const auto& state = w.state();
-  (void)state;
   for (size_t i = 0; i < w.particle_count(); ++i) {
     const Vec2 p{w.x()[i], w.y()[i]};
     const Vec2 local = rotate(p - box.center, -box.angle);

@@ -56,7 +56,6 @@ void couple_bodies(WorldState& s, float dt) {
     before[k] = pose_of(engine.body(k));
   engine.step(dt);
 
-  const float r_c = s.collision_radius;
   float stick_reach = 0;
   for (const MaterialConstants& m : s.mc)
     stick_reach = std::max(stick_reach, m.stick_distance);
@@ -165,7 +164,6 @@ void couple_bodies(WorldState& s, float dt) {
       body->ApplyAngularImpulse(angular, true);
     }
   }
-  (void)r_c;
 }
 
 }  // namespace ooze::detail
