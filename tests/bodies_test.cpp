@@ -1,7 +1,11 @@
-// Rigid bodies coupled to the fluid both ways (issue 3). The Archimedes depth
-// tests are not here yet: see docs/MODEL.md section 13 for the known error.
+// Rigid bodies coupled to the fluid both ways (issue 3): displacement, buoyancy
+// (Archimedes depths, rising, resting between two fluids, a flat plank), sinking,
+// no particle left inside, momentum through an impact, determinism, save/load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <sstream>
 
 #include "ooze/scene.hpp"
@@ -35,6 +39,57 @@ float deepest_penetration(const World& w) {
   return deepest;
 }
 
+// The box's four corners in world coordinates, counter-clockwise.
+std::vector<Vec2> box_corners(const BodyState& b) {
+  const Vec2 e = b.def.half_extents;
+  std::vector<Vec2> corners;
+  for (const Vec2 c : {Vec2{-e.x, -e.y}, Vec2{e.x, -e.y}, Vec2{e.x, e.y}, Vec2{-e.x, e.y}})
+    corners.push_back(b.position + rotate(c, b.angle));
+  return corners;
+}
+
+// Area of a convex polygon below the line y = level (Sutherland-Hodgman clip).
+double area_below(const std::vector<Vec2>& polygon, float level) {
+  std::vector<Vec2> clipped;
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2 a = polygon[k], b = polygon[(k + 1) % polygon.size()];
+    if (a.y <= level) clipped.push_back(a);
+    if ((a.y <= level) != (b.y <= level)) {
+      const float t = (level - a.y) / (b.y - a.y);
+      clipped.push_back({a.x + t * (b.x - a.x), level});
+    }
+  }
+  double twice = 0;
+  for (size_t k = 0; k < clipped.size(); ++k) {
+    const Vec2 a = clipped[k], b = clipped[(k + 1) % clipped.size()];
+    twice += static_cast<double>(a.x) * b.y - static_cast<double>(b.x) * a.y;
+  }
+  return std::fabs(twice) / 2;
+}
+
+// The free surface away from the bodies: the median over columns one spacing
+// wide, further than `clearance` from every body, of the top particle's height
+// plus half a spacing (the fluid's edge).
+float free_surface(const World& w, float clearance) {
+  const float s = w.settings().spacing;
+  const int columns = static_cast<int>(w.settings().width / s);
+  std::vector<float> top(columns, -1.0f);
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    const int c = std::clamp(static_cast<int>(w.x()[i] / s), 0, columns - 1);
+    top[c] = std::max(top[c], w.y()[i] + 0.5f * s);
+  }
+  std::vector<float> open;
+  for (int c = 0; c < columns; ++c) {
+    const float x = (c + 0.5f) * s;
+    bool clear = top[c] >= 0;
+    for (const BodyState& b : w.bodies())
+      clear = clear && std::fabs(x - b.position.x) > clearance;
+    if (clear) open.push_back(top[c]);
+  }
+  std::nth_element(open.begin(), open.begin() + open.size() / 2, open.end());
+  return open[open.size() / 2];
+}
+
 TEST(Bodies, ABodyDisplacesTheFluidItIsPlacedIn) {
   WorldConfig c = make_config(1.0f, 1.0f);
   add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.5f);
@@ -57,6 +112,82 @@ TEST(Bodies, ADenseBoxSinksToTheFloor) {
   w.body_bounds(0, &lo, &hi);
   // On the floor under 0.6 m of water, bar a film of two particle layers.
   EXPECT_LT(lo.y, 2.5f * w.settings().spacing);
+}
+
+// Archimedes: a floating box's submerged fraction is its density over the
+// water's. The boxes are dropped onto the pool and settle, most of them corner
+// down as a square log of these densities should (docs/MODEL.md section 13).
+TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
+  WorldConfig c = load_scene("floating_boxes").config;
+  c.threads = 2;
+  World w(c);
+  run_seconds(w, 8.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  const float surface = free_surface(w, 0.25f);
+  ASSERT_EQ(w.bodies().size(), 3u);
+  for (const BodyState& b : w.bodies()) {
+    const std::vector<Vec2> corners = box_corners(b);
+    const double submerged =
+        area_below(corners, surface) / (4.0 * b.def.half_extents.x * b.def.half_extents.y);
+    EXPECT_NEAR(submerged, b.def.density / 1000.0, 0.1) << b.def.name;
+    // Settled, bar the ripples still crossing the pool (2-3 cm/s at 8 s).
+    EXPECT_LT(std::hypot(b.linear_velocity.x, b.linear_velocity.y), 0.05f) << b.def.name;
+  }
+}
+
+TEST(Bodies, ALightBodyReleasedUnderWaterRises) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.6f);
+  c.bodies.push_back(box("float", {0.5f, 0.2f}, {0.06f, 0.06f}, 300));
+  c.threads = 2;
+  World w(c);  // the box displaces the water it is created in, 0.34 m down
+  run_seconds(w, 3.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  Vec2 lo, hi;
+  w.body_bounds(0, &lo, &hi);
+  const float surface = free_surface(w, 0.15f);
+  EXPECT_GT(hi.y, surface);  // it broke the surface
+  EXPECT_LT(lo.y, surface);  // and floats in it, not above it
+}
+
+// A cork of density 800 dropped onto oil (600) over water (1000) sinks through
+// the oil and comes to rest on the water: partly in each.
+TEST(Bodies, ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface) {
+  WorldConfig c = load_scene("interface_float").config;
+  c.threads = 2;
+  World w(c);
+  run_seconds(w, 8.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  const int water = material_index("water"), oil = material_index("oil");
+  const BodyState& cork = w.bodies()[0];
+  // The interface and the oil's surface, away from the cork.
+  float water_top = 0, oil_top = 0;
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    if (std::fabs(w.x()[i] - cork.position.x) < 0.3f) continue;
+    const int m = w.material_index()[i];
+    if (m == water) water_top = std::max(water_top, w.y()[i]);
+    if (m == oil) oil_top = std::max(oil_top, w.y()[i]);
+  }
+  Vec2 lo, hi;
+  w.body_bounds(0, &lo, &hi);
+  EXPECT_LT(lo.y, water_top);  // in the water
+  EXPECT_GT(hi.y, water_top);  // and in the oil above it
+  EXPECT_LT(hi.y, oil_top);    // under the oil's surface: it sank through the oil
+  EXPECT_LT(std::hypot(cork.linear_velocity.x, cork.linear_velocity.y), 0.02f);
+}
+
+TEST(Bodies, ATiltedPlankSettlesFlat) {
+  WorldConfig c = load_scene("plank").config;
+  c.threads = 2;
+  World w(c);
+  EXPECT_NEAR(w.bodies()[0].angle, 0.3f, 1e-6f);  // dropped tilted
+  run_seconds(w, 8.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  const BodyState& plank = w.bodies()[0];
+  EXPECT_LT(std::fabs(std::sin(plank.angle)), 0.03f);  // flat (either face up)
+  const float surface = free_surface(w, 0.65f);
+  EXPECT_LT(plank.position.y - plank.def.half_extents.y, surface);  // floats in the water
+  EXPECT_GT(plank.position.y + plank.def.half_extents.y, surface);
 }
 
 TEST(Bodies, AFastBoxThrownThroughFluidLeavesNoParticleInside) {

@@ -118,6 +118,39 @@ TEST_F(Cli, DumpsParticleSnapshots) {
   EXPECT_EQ(files, 3);  // t = 0, 0.05, 0.1
 }
 
+TEST_F(Cli, ReportStatsAndDumpsIncludeTheBodies) {
+  ASSERT_EQ(ooze("run floating_boxes --seconds 0.1 --quiet --report " + path("r.json") +
+                 " --stats " + path("s.csv") + " --dump " + path("d") + " --dump-every 0.1")
+                .code,
+            0);
+  const auto j = read_json(path("r.json"));
+  ASSERT_EQ(j["bodies"].size(), 3u);
+  const auto& box = j["bodies"][1];
+  EXPECT_EQ(box["name"], "box_050");
+  EXPECT_EQ(box["density"], 500);
+  EXPECT_NEAR(box["position"][0].get<double>(), 1.2, 1e-3);  // falling straight down
+  EXPECT_LT(box["position"][1].get<double>(), 0.65);
+  EXPECT_LT(box["linear_velocity"][1].get<double>(), -0.5);
+  EXPECT_TRUE(box["angle"].is_number());
+  EXPECT_TRUE(box["angular_velocity"].is_number());
+  EXPECT_NEAR(box["aabb"]["max"][0].get<double>() - box["aabb"]["min"][0].get<double>(), 0.2, 1e-3);
+  std::ifstream stats(path("s.csv"));
+  std::string header;
+  std::getline(stats, header);
+  for (const char* col : {",box_030.x", ",box_050.y", ",box_070.angle"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  for (const char* file : {"bodies_000000.csv", "bodies_000001.csv"}) {
+    std::ifstream in(path("d") + "/" + file);
+    ASSERT_TRUE(in) << file;
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+      lines.push_back(line);
+    ASSERT_EQ(lines.size(), 4u) << file;  // the header and three boxes
+    EXPECT_EQ(lines[0].rfind("name,shape,density,dynamic,x,y,angle,", 0), 0u);
+    EXPECT_EQ(lines[3].rfind("box_070,box,700,1,", 0), 0u) << lines[3];
+  }
+}
+
 TEST_F(Cli, SaveLoadAndContinueEqualsAnUninterruptedRun) {
   ASSERT_EQ(ooze("run jelly_drop --seconds 0.3 --quiet --report " + path("straight.json")).code, 0);
   ASSERT_EQ(ooze("run jelly_drop --seconds 0.15 --quiet --save " + path("state.bin")).code, 0);
@@ -227,7 +260,25 @@ INSTANTIATE_TEST_SUITE_P(
                  "\"water\", \"position\": [0.5, 0.5], \"direction\": [0, 0]}]}",
                  "2:73: sources[0].direction: must not be zero"},
         BadScene{"missing", "{\"domain\": {\"width\": 1}}",
-                 "1:12: domain: missing required key \"height\""}),
+                 "1:12: domain: missing required key \"height\""},
+        BadScene{"body_not_convex",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"bodies\": [{\"shape\": "
+                 "\"polygon\", \"position\": [0.5, 0.5], \"vertices\": [[0, 0], [0.2, 0], "
+                 "[0.05, 0.05], [0, 0.2]]}]}",
+                 "2:70: bodies[0].vertices: vertex 2 is reflex (a body polygon must be convex)"},
+        BadScene{"body_zero_size",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"bodies\": [{\"shape\": "
+                 "\"box\", \"size\": [0, 0.1], \"position\": [0.5, 0.5]}]}",
+                 "2:39: bodies[0].size[0]: must be > 0, got 0"},
+        BadScene{"body_outside",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"bodies\": [{\"name\": "
+                 "\"lost\", \"shape\": \"circle\", \"radius\": 0.1, \"position\": [1.5, 0.5]}]}",
+                 "2:13: bodies[0]: lies outside the domain [0, 1] x [0, 1]: it spans [1.4, 1.6] x "
+                 "[0.4, 0.6]"},
+        BadScene{"body_unknown_key",
+                 "{\"domain\": {\"width\": 1, \"height\": 1},\n \"bodies\": [{\"shape\": "
+                 "\"box\", \"size\": [0.1, 0.1], \"position\": [0.5, 0.5], \"densty\": 300}]}",
+                 "2:74: bodies[0]: unknown key \"densty\" (did you mean \"density\"?)"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST_F(Cli, ABadOverrideNamesTheFlag) {
@@ -252,7 +303,8 @@ TEST_F(Cli, ScenesListsEveryBuiltinScene) {
   EXPECT_EQ(r.code, 0);
   for (const char* name :
        {"dam_break", "double_dam_break", "drop_in_pool", "two_fluids", "three_layers", "honey_coil",
-        "jelly_drop", "clay", "fountain", "zero_g_drop"})
+        "jelly_drop", "clay", "fountain", "zero_g_drop", "floating_boxes", "sinking_box", "plank",
+        "box_splash", "interface_float", "dam_break_obstacle"})
     EXPECT_NE(r.output.find(name), std::string::npos) << name;
 }
 

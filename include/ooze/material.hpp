@@ -30,14 +30,14 @@ struct Material {
   // Double density relaxation (Alg. 2). Pressure stiffness k and near-pressure
   // stiffness k_near, in m^2/s^2: the solver uses k = stiffness / (h * rho0_kernel),
   // which keeps the pressure wave speed, about sqrt(stiffness), independent of h.
-  float stiffness = 600.0f;
-  float near_stiffness = 250.0f;
+  float stiffness = 150.0f;
+  float near_stiffness = 62.5f;
 
   // Surface tension factor in [0, 1]: scales the attraction of a pair's
   // relaxation displacement (when D_ij < 0), not its repulsion, so the rest
   // spacing is unchanged. 1 is the paper's cohesion, which at sandbox scale makes
   // a metre of water hold together like gel; water uses much less.
-  float surface_tension = 0.15f;
+  float surface_tension = 0.08f;
 
   // Viscosity impulses (Alg. 5). Linear term sigma = viscosity_linear / h^2
   // (viscosity_linear in m^2/s, a kinematic viscosity), quadratic term

@@ -126,8 +126,13 @@ int run(const RunOptions& o) {
     if (o.dump_dir.empty()) return;
     while (world->time() + 1e-9 >= next_dump) {
       char file[64];
-      std::snprintf(file, sizeof file, "particles_%06d.csv", dump_index++);
+      std::snprintf(file, sizeof file, "particles_%06d.csv", dump_index);
       write_particle_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
+      if (!world->bodies().empty()) {
+        std::snprintf(file, sizeof file, "bodies_%06d.csv", dump_index);
+        write_body_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
+      }
+      ++dump_index;
       next_dump += o.dump_every;
     }
   };

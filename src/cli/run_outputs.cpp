@@ -125,6 +125,28 @@ void write_particle_dump(const std::string& path, const World& world) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
+void write_body_dump(const std::string& path, const World& world) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << "name,shape,density,dynamic,x,y,angle,vx,vy,angular_velocity,min_x,min_y,max_x,max_y\n";
+  char buf[512];
+  for (size_t k = 0; k < world.bodies().size(); ++k) {
+    const BodyState& b = world.bodies()[k];
+    Vec2 lo, hi;
+    world.body_bounds(k, &lo, &hi);
+    const char* shape = b.def.shape == BodyDef::Shape::kBox      ? "box"
+                        : b.def.shape == BodyDef::Shape::kCircle ? "circle"
+                                                                 : "polygon";
+    std::snprintf(buf, sizeof buf,
+                  "%s,%s,%g,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g\n",
+                  b.def.name.c_str(), shape, b.def.density, b.def.dynamic ? 1 : 0, b.position.x,
+                  b.position.y, b.angle, b.linear_velocity.x, b.linear_velocity.y,
+                  b.angular_velocity, lo.x, lo.y, hi.x, hi.y);
+    out << buf;
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
 Progress::Progress(double sim_seconds, bool quiet)
     : total_(sim_seconds), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {
   start_ = last_ = std::chrono::steady_clock::now();

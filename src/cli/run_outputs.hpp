@@ -38,6 +38,10 @@ class StatsWriter {
 // --dump DIR: DIR/particles_NNNNNN.csv with id,material,x,y,vx,vy,density.
 void write_particle_dump(const std::string& path, const World& world);
 
+// One row per body: name,shape,density,dynamic,x,y,angle,vx,vy,angular_velocity,
+// min_x,min_y,max_x,max_y (its axis-aligned bounds).
+void write_body_dump(const std::string& path, const World& world);
+
 // A progress bar on a terminal, plain lines otherwise.
 class Progress {
  public:

@@ -24,7 +24,8 @@ Material make_oil() {
   m.name = "oil";
   m.color = {0.95f, 0.75f, 0.15f};
   // Lighter than real oils (about 900): a fluid at rest here holds a small yield
-  // stress, and at 700 or more water dropped on oil stays trapped above a film of it.
+  // stress (MODEL.md section 4), and water dropped on oil of 900 stays trapped
+  // above it; at 800 it turns over, at 600 with a margin.
   m.density = 600.0f;
   m.viscosity_linear = 0.003f;
   return m;
@@ -33,6 +34,9 @@ Material make_oil() {
 Material make_mercury() {
   Material m;
   m.name = "mercury";
+  m.stiffness = 600.0f;  // stiffer than the fluids: see MODEL.md section 4
+  m.near_stiffness = 250.0f;
+  m.surface_tension = 0.15f;
   m.color = {0.72f, 0.74f, 0.78f};
   m.density = 13600.0f;
   m.viscosity_linear = 0.0002f;
@@ -73,6 +77,9 @@ Material make_slime() {
 Material make_jelly() {
   Material m;
   m.name = "jelly";
+  m.stiffness = 600.0f;  // stiffer than the fluids: see MODEL.md section 4
+  m.near_stiffness = 250.0f;
+  m.surface_tension = 0.15f;
   m.color = {0.95f, 0.25f, 0.45f};
   m.density = 1050.0f;
   m.viscosity_linear = 0.01f;
@@ -87,6 +94,9 @@ Material make_jelly() {
 Material make_clay() {
   Material m;
   m.name = "clay";
+  m.stiffness = 600.0f;  // stiffer than the fluids: see MODEL.md section 4
+  m.near_stiffness = 250.0f;
+  m.surface_tension = 0.15f;
   m.color = {0.70f, 0.42f, 0.28f};
   m.density = 1800.0f;
   m.viscosity_linear = 0.02f;
