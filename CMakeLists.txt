@@ -67,12 +67,42 @@ target_link_libraries(ooze_scene PUBLIC ooze_sim PRIVATE nlohmann_json::nlohmann
 target_compile_options(ooze_scene PRIVATE ${OOZE_WARNINGS})
 set_target_properties(ooze_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The renderer (OpenGL 3.3 core through libepoxy; Dear ImGui for text) and the
+# sandbox (SDL2). Dear ImGui is Debian's libimgui-dev 1.86, whose SDL2 and
+# OpenGL 3 backends ship as sources; the OpenGL one loads its functions through
+# epoxy, like the rest of the renderer.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+set(OOZE_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "Where libimgui-dev puts the sources of its backends")
+add_library(ooze_imgui_backends STATIC
+  ${OOZE_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp ${OOZE_IMGUI_BACKENDS}/imgui_impl_sdl.cpp)
+target_include_directories(ooze_imgui_backends PUBLIC /usr/include/imgui/backends)
+target_compile_definitions(ooze_imgui_backends PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+target_compile_options(ooze_imgui_backends PRIVATE -include epoxy/gl.h)
+target_link_libraries(ooze_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::EPOXY PkgConfig::SDL2 stb)
+
+file(GLOB OOZE_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(ooze_render STATIC ${OOZE_RENDER_SOURCES})
+target_include_directories(ooze_render PUBLIC src)
+target_link_libraries(ooze_render PUBLIC ooze_sim ooze_imgui_backends PkgConfig::EPOXY)
+target_compile_options(ooze_render PRIVATE ${OOZE_WARNINGS})
+
+file(GLOB OOZE_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_library(ooze_app STATIC ${OOZE_APP_SOURCES})
+target_include_directories(ooze_app PUBLIC src)
+target_link_libraries(ooze_app PUBLIC ooze_render ooze_scene PkgConfig::SDL2
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(ooze_app PRIVATE ${OOZE_WARNINGS})
+
 # The command-line tool.
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 file(GLOB OOZE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(ooze ${OOZE_CLI_SOURCES})
 target_include_directories(ooze PRIVATE ${CLI11_INCLUDE_DIR} src)
-target_link_libraries(ooze PRIVATE ooze_scene ooze_sim nlohmann_json::nlohmann_json)
+target_link_libraries(ooze PRIVATE ooze_app ooze_scene ooze_sim ooze_render nlohmann_json::nlohmann_json)
 target_compile_options(ooze PRIVATE ${OOZE_WARNINGS})
 set_target_properties(ooze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -8,6 +8,9 @@ packages=(
   nlohmann-json3-dev libcli11-dev libbox2d-dev
   libgtest-dev libgmock-dev
   clang-format
+  libsdl2-dev libepoxy-dev libimgui-dev libstb-dev
+  libegl-dev libegl-mesa0 libgl1-mesa-dri
+  ffmpeg xvfb xauth xdotool python3
 )
 
 missing=()

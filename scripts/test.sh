@@ -15,4 +15,12 @@ else
   "$root/scripts/build.sh" "$build"
 fi
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" --timeout 900
+exclude=()
+if [ "${OOZE_SANITIZE:-0}" = "1" ]; then
+  # The longest physics-outcome tests (8 to 40 s of release time each, ten
+  # times that under the sanitizers) run in the release stage only; their code
+  # paths are exercised under the sanitizers by the shorter tests (bodies'
+  # determinism, save/load and momentum; the multi-material tests).
+  exclude=(-E "TenSecondDamBreak|ATiltedPlankSettlesFlat|FloatingBoxesRestAtTheirArchimedesDepths|ABodyBetweenTwoFluidDensities|ThreeLayersSettleInOrderOfDensity|ADenseBoxSinksToTheFloor")
+fi
+ctest --output-on-failure -j"$(nproc)" --timeout 900 "${exclude[@]}"

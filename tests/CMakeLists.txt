@@ -18,3 +18,20 @@ if(NOT OOZE_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 300)
 endif()
+
+# The real app, driven from outside: the sandbox in a window under its own
+# Xvfb (xdotool input, status lines and screenshots), and `ooze render` with
+# no display (ffprobe on the MP4, the PNG frames). They skip (exit 77) when
+# Xvfb, xdotool or ffmpeg is missing. Under the sanitizers leak checking is
+# off for them: Mesa and SDL keep allocations until exit.
+find_program(OOZE_PYTHON3 python3)
+if(OOZE_PYTHON3)
+  add_test(NAME Gui.SandboxUnderXvfb
+           COMMAND ${OOZE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/gui/sandbox_test.py $<TARGET_FILE:ooze>)
+  add_test(NAME Gui.RenderHeadless
+           COMMAND ${OOZE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/gui/render_test.py $<TARGET_FILE:ooze>)
+  set_tests_properties(Gui.SandboxUnderXvfb Gui.RenderHeadless PROPERTIES
+    TIMEOUT 600 SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # The sandbox test starts an X server: one at a time, and not beside the render test's load.
+  set_tests_properties(Gui.SandboxUnderXvfb PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -237,6 +237,31 @@ TEST(Bodies, MomentumOfParticlesAndBodiesIsConservedInZeroGravity) {
   EXPECT_GT(w.bodies()[0].angular_velocity, 0.05f);
 }
 
+// The sandbox's mouse joint pulls the grabbed point to the cursor and holds it there.
+TEST(Bodies, AGrabbedBodyFollowsItsTarget) {
+  WorldConfig c = make_config(2.0f, 2.0f);
+  c.bodies.push_back(box("crate", {1.0f, 0.5f}, {0.1f, 0.1f}, 500));
+  World w(c);
+  EXPECT_EQ(w.body_at({1.05f, 0.45f}), 0);
+  EXPECT_EQ(w.body_at({1.5f, 1.5f}), -1);
+  BodyGrab grab;
+  grab.active = true;
+  grab.body = 0;
+  grab.local_anchor = {0.05f, 0.0f};  // off-centre: it hangs from there
+  grab.target = {1.2f, 1.4f};
+  w.set_body_grab(grab);
+  run_seconds(w, 3.0);
+  ASSERT_FALSE(w.failed());
+  const BodyState& b = w.bodies()[0];
+  const Vec2 anchor = b.position + rotate(grab.local_anchor, b.angle);
+  // Held against gravity by the spring: it sags g / stiffness = 8 cm below the target.
+  EXPECT_NEAR(anchor.x, 1.2f, 0.02f);
+  EXPECT_NEAR(anchor.y, 1.4f - 9.81f / grab.stiffness, 0.02f);
+  w.set_body_grab({});
+  run_seconds(w, 1.0);
+  EXPECT_LT(w.bodies()[0].position.y, 0.2f);  // let go, it falls to the floor
+}
+
 uint64_t hash_with_bodies(int threads, int steps) {
   WorldConfig c = load_scene("dam_break_obstacle").config;
   c.threads = threads;

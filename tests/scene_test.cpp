@@ -477,8 +477,8 @@ TEST(SceneErrors, BadShapeName) {
   EXPECT_EQ(
       error_of(minimal(
           R"("blocks": [{"shape": "rectangel", "material": "water", "min": [0, 0], "max": [1, 1]}])")),
-      "test.json:1:60: blocks[0].shape: must be one of \"rectangle\", \"circle\" or "
-      "\"polygon\", got string \"rectangel\" (did you mean \"rectangle\"?)");
+      "test.json:1:60: blocks[0].shape: must be one of \"rectangle\", \"circle\", "
+      "\"polygon\" or \"points\", got string \"rectangel\" (did you mean \"rectangle\"?)");
 }
 
 TEST(SceneErrors, KeyOfAnotherShape) {

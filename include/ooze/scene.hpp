@@ -11,6 +11,8 @@
 
 namespace ooze {
 
+class World;
+
 // One problem in a scene. origin is the file name (or "--set KEY=VALUE" for
 // an override); line and column are 1-based, 0 when unknown; path is the JSON
 // path such as "materials[2].viscosity_linear".
@@ -52,6 +54,18 @@ Scene load_scene(const std::string& file_or_builtin,
 // Parses scene JSON text; origin names it in messages. Throws SceneLoadError.
 Scene parse_scene(const std::string& json_text, const std::string& origin,
                   const std::vector<std::string>& overrides = {});
+
+// The world's current state as scene JSON (pretty-printed, ending in a newline)
+// that parse_scene and load_scene read back: the settings, the materials in use
+// or changed (new ones always), the cohesion table, every particle (one "points"
+// block per material, positions and velocities exact to the bit), the sources
+// (as from now: the loaded scene's clock starts at 0), drains, obstacles, and
+// the bodies at their current pose and velocity. Springs, particle lifetimes
+// and the random state are not in the format (docs/SCENES.md, "Saving a
+// scene"). name is the scene's "name" (left out when empty). Throws
+// std::invalid_argument when the state cannot be written: a particle with a
+// non-finite position or velocity, or material names empty or repeated.
+std::string save_scene(const World& world, const std::string& name);
 
 struct BuiltinScene {
   std::string name;

@@ -44,6 +44,18 @@ struct UserForce {
   float strength = 0.0f;
 };
 
+// The sandbox's mouse joint: a damped spring that pulls a point of a body
+// towards a target, as Box2D's b2MouseJoint does (the Box2D world is rebuilt
+// every step, so the joint is a force applied before each substep).
+struct BodyGrab {
+  bool active = false;
+  size_t body = 0;
+  Vec2 local_anchor;         // the grabbed point, in the body's frame, m
+  Vec2 target;               // where it is pulled, m
+  float stiffness = 120.0f;  // 1/s^2: acceleration per metre of stretch
+  float damping = 15.0f;     // 1/s
+};
+
 // A rigid body's current state.
 struct BodyState {
   BodyDef def;                 // as defined (its pose and velocity fields are the initial ones)
@@ -121,6 +133,10 @@ class World {
   void set_gravity(Vec2 gravity);
   void set_material(int index, const Material& material);
   void set_user_force(const UserForce& force);
+  void set_body_grab(const BodyGrab& grab);
+  const BodyGrab& body_grab() const;
+  // The body whose shape contains the point, or -1.
+  int body_at(Vec2 point) const;
   void set_substeps(const SubstepPolicy& policy);
   void set_particle_cap(int64_t cap);
   void set_threads(int threads);  // 0 = all hardware threads

@@ -20,5 +20,7 @@ using Runner = std::function<int()>;
 Runner add_run_command(CLI::App& app);
 Runner add_check_command(CLI::App& app);
 Runner add_scenes_command(CLI::App& app);
+Runner add_render_command(CLI::App& app);
+Runner add_view_command(CLI::App& app);
 
 }  // namespace ooze::cli

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add(ooze::cli::add_run_command, "run");
   add(ooze::cli::add_check_command, "check");
   add(ooze::cli::add_scenes_command, "scenes");
+  add(ooze::cli::add_render_command, "render");
+  add(ooze::cli::add_view_command, "view");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
   }
   for (auto& [sub, runner] : runners)
     if (sub->parsed()) return runner();
-  std::cout << app.help();
+  // No subcommand: the sandbox on the default scene.
+  for (auto& [sub, runner] : runners)
+    if (sub->get_name() == "view") return runner();
   return ooze::cli::kExitOk;
 }

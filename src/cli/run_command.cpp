@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/run_outputs.hpp"
+#include "cli/scene_loading.hpp"
 #include "ooze/scene.hpp"
 
 namespace ooze::cli {
@@ -87,20 +88,11 @@ int run(const RunOptions& o) {
     materials = materials_in_use(*world);
     name = o.load;
   } else {
-    try {
-      Scene scene = load_scene(o.scene, o.overrides);
-      scene.config.threads = o.threads;
-      world.emplace(scene.config);
-      materials = scene.used_materials;
-      name = scene.name;
-    } catch (const SceneLoadError& e) {
-      for (const SceneIssue& issue : e.issues())
-        std::cerr << issue.format() << "\n";
-      return kExitBadInput;
-    } catch (const std::invalid_argument& e) {
-      std::cerr << o.scene << ": " << e.what() << "\n";
-      return kExitBadInput;
-    }
+    std::optional<LoadedWorld> loaded = load_world_reporting(o.scene, o.overrides, o.threads);
+    if (!loaded) return kExitBadInput;
+    world.emplace(std::move(loaded->world));
+    materials = loaded->scene.used_materials;
+    name = loaded->scene.name;
   }
   world->set_threads(o.threads);
   if (!writable(o.report, "--report") || !writable(o.stats, "--stats") ||

@@ -25,11 +25,7 @@ const std::vector<std::string> kTopKeys = {
     "h",        "spacing",     "particle_cap", "seed",    "blowup_speed", "materials",
     "cohesion", "blocks",      "sources",      "drains",  "obstacles",    "bodies"};
 
-struct FloatField {
-  const char* key;
-  float Material::*member;
-  Range range;
-};
+}  // namespace
 
 const std::vector<FloatField>& material_float_fields() {
   static const std::vector<FloatField> fields = {
@@ -50,6 +46,8 @@ const std::vector<FloatField>& material_float_fields() {
   };
   return fields;
 }
+
+namespace {
 
 std::vector<std::string> material_keys() {
   std::vector<std::string> keys = {"name", "base", "color", "springs", "tear_ratio"};
@@ -438,24 +436,34 @@ class SceneReader {
     return "the domain [0, " + short_number(width_) + "] x [0, " + short_number(height_) + "]";
   }
 
+  // Inside [0, width] x [0, height], boundary included, within rounding: a
+  // point the solver (in 32-bit floats) has on the boundary is inside too, as
+  // the positions a saved scene (save_scene) holds are.
   bool inside_domain(Point p) const {
     const double tx = 1e-9 * std::max(1.0, width_), ty = 1e-9 * std::max(1.0, height_);
-    return p.x >= -tx && p.y >= -ty && p.x <= width_ + tx && p.y <= height_ + ty;
+    const double w = std::max(width_, static_cast<double>(static_cast<float>(width_)));
+    const double h = std::max(height_, static_cast<double>(static_cast<float>(height_)));
+    return p.x >= -tx && p.y >= -ty && p.x <= w + tx && p.y <= h + ty;
   }
 
   // ---- blocks ------------------------------------------------------------
 
   struct Block {
     std::string path;
-    Lattice lattice;
+    Lattice lattice;  // a "points" block: count only, no rows
     int material = 0;
     Vec2 velocity;
+    // A "points" block: one particle per position, with its own velocity when
+    // velocities is not empty (else the block's velocity).
+    std::vector<Vec2> positions, velocities;
   };
 
   void read_blocks(const Json* v) {
     if (!v || !values_.expect_array(*v, "blocks")) return;
-    static const std::vector<ShapeKeys> shapes = {
-        {"rectangle", {"min", "max"}}, {"circle", {"center", "radius"}}, {"polygon", {"vertices"}}};
+    static const std::vector<ShapeKeys> shapes = {{"rectangle", {"min", "max"}},
+                                                  {"circle", {"center", "radius"}},
+                                                  {"polygon", {"vertices"}},
+                                                  {"points", {"positions", "velocities"}}};
     double total = 0;
     bool any_estimate = false;
     for (std::size_t i = 0; i < v->size(); ++i) {
@@ -490,9 +498,23 @@ class SceneReader {
         if (auto vertices = read_vertices(o, 0, polygon_problem)) {
           if (spacing_ok_) lattice = polygon_lattice(*vertices, spacing_, budget());
         }
+      } else if (shape == "points") {
+        if (read_points(o, block)) {
+          lattice = Lattice{};
+          lattice->count = static_cast<double>(block.positions.size());
+        }
       }
       o.finish();
       if (!lattice) continue;
+      if (shape == "points") {  // checked point by point, nothing to fill
+        total += lattice->count;
+        if (material) {
+          block.material = *material;
+          block.lattice = std::move(*lattice);
+          blocks_.push_back(std::move(block));
+        }
+        continue;
+      }
       if (lattice->count == 0) {
         log_.at_value(path, "contains no particles at spacing " + format_number(spacing_));
         continue;
@@ -521,6 +543,73 @@ class SceneReader {
         if (!b.lattice.enumerated)
           log_.at_value(b.path, "is too large to fill at spacing " + format_number(spacing_));
     }
+  }
+
+  // The "positions" and "velocities" of a points block, into block. Each
+  // point is checked (an [x, y] inside the domain) and named by its index;
+  // returns false when any is bad.
+  bool read_points(ObjectReader& o, Block& block) {
+    const Json* positions = o.require("positions");
+    const Json* velocities = o.get("velocities");
+    const std::string ppath = o.path("positions"), vpath = o.path("velocities");
+    if (velocities && o.get("velocity"))
+      log_.at_key(o.path("velocity"),
+                  "key \"velocity\" cannot be combined with \"velocities\" (a points block "
+                  "gives either one velocity for every point or one per point)");
+    bool ok = positions != nullptr;
+    if (positions && !positions->is_array()) {
+      log_.at_value(ppath, "must be an array of [x, y] points, got " + describe_value(*positions));
+      ok = false;
+    } else if (positions && positions->empty()) {
+      log_.at_value(ppath, "must contain at least one point, got an empty array");
+      ok = false;
+    }
+    if (velocities && !velocities->is_array()) {
+      log_.at_value(vpath,
+                    "must be an array of [vx, vy] velocities, got " + describe_value(*velocities));
+      ok = false;
+    } else if (velocities && positions && positions->is_array() &&
+               velocities->size() != positions->size()) {
+      log_.at_value(vpath, "must have one velocity per position (" +
+                               std::to_string(positions->size()) + "), got " +
+                               std::to_string(velocities->size()));
+      ok = false;
+    }
+    // Out-of-domain points are listed up to this many, then counted.
+    constexpr std::size_t kListed = 10;
+    std::size_t outside = 0;
+    if (positions && positions->is_array()) {
+      block.positions.reserve(positions->size());
+      for (std::size_t i = 0; i < positions->size(); ++i) {
+        const std::string path = element_path(ppath, i);
+        const auto p = values_.vec2((*positions)[i], path);
+        if (!p) {
+          ok = false;
+          continue;
+        }
+        if (domain_ok_ && !inside_domain(point(*p))) {
+          if (++outside <= kListed)
+            log_.at_value(path, "lies outside " + domain_text() + ", got [" + short_number(p->x) +
+                                    ", " + short_number(p->y) + "]");
+          ok = false;
+        }
+        block.positions.push_back(*p);
+      }
+    }
+    if (outside > kListed)
+      log_.at_value(ppath, std::to_string(outside) + " points lie outside " + domain_text() +
+                               " (the first " + std::to_string(kListed) + " are listed)");
+    if (velocities && velocities->is_array()) {
+      block.velocities.reserve(velocities->size());
+      for (std::size_t i = 0; i < velocities->size(); ++i) {
+        const auto v = values_.vec2((*velocities)[i], element_path(vpath, i));
+        if (v)
+          block.velocities.push_back(*v);
+        else
+          ok = false;
+      }
+    }
+    return ok;
   }
 
   // Blocks beyond this are counted but not listed: the cap refuses them anyway.
@@ -572,7 +661,14 @@ class SceneReader {
       total += static_cast<std::size_t>(b.lattice.count);
     auto& particles = scene_.config.particles;
     particles.reserve(total);
-    for (const Block& b : blocks_)
+    for (const Block& b : blocks_) {
+      for (std::size_t k = 0; k < b.positions.size(); ++k) {
+        ParticleInit p;
+        p.position = b.positions[k];
+        p.velocity = b.velocities.empty() ? b.velocity : b.velocities[k];
+        p.material = b.material;
+        particles.push_back(p);
+      }
       for (const LatticeRow& row : b.lattice.rows)
         for (int64_t k = 0; k < row.count; ++k) {
           ParticleInit p;
@@ -582,6 +678,7 @@ class SceneReader {
           p.material = b.material;
           particles.push_back(p);
         }
+    }
   }
 
   // ---- sources, drains, obstacles ---------------------------------------

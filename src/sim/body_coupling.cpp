@@ -54,6 +54,18 @@ void couple_bodies(WorldState& s, float dt) {
   std::vector<Pose> before(engine.size());
   for (size_t k = 0; k < engine.size(); ++k)
     before[k] = pose_of(engine.body(k));
+  const BodyGrab& grab = s.body_grab;
+  if (grab.active && grab.body < engine.size() && s.bodies[grab.body].def.dynamic) {
+    // The sandbox's mouse joint: F = m (k (target - anchor) - c v_anchor).
+    b2Body* body = engine.body(grab.body);
+    const b2Vec2 anchor = body->GetWorldPoint(b2Vec2(grab.local_anchor.x, grab.local_anchor.y));
+    const b2Vec2 v = body->GetLinearVelocityFromWorldPoint(anchor);
+    const b2Vec2 stretch(grab.target.x - anchor.x, grab.target.y - anchor.y);
+    const float m = body->GetMass();
+    body->ApplyForce(b2Vec2(m * (grab.stiffness * stretch.x - grab.damping * v.x),
+                            m * (grab.stiffness * stretch.y - grab.damping * v.y)),
+                     anchor, true);
+  }
   engine.step(dt);
 
   float stick_reach = 0;

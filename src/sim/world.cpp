@@ -19,6 +19,7 @@
 #include <limits>
 
 #include "body_engine.hpp"
+#include "body_shape.hpp"
 #include "world_state.hpp"
 
 namespace ooze {
@@ -585,6 +586,22 @@ void World::set_material(int index, const Material& material) {
 }
 void World::set_user_force(const UserForce& force) {
   state_->user_force = force;
+}
+void World::set_body_grab(const BodyGrab& grab) {
+  state_->body_grab = grab;
+}
+const BodyGrab& World::body_grab() const {
+  return state_->body_grab;
+}
+int World::body_at(Vec2 point) const {
+  for (size_t k = 0; k < state_->bodies.size(); ++k) {
+    const BodyState& b = state_->bodies[k];
+    const detail::BodyShape shape(b.def, 0.0f);
+    Vec2 normal;
+    if (shape.distance(rotate(point - b.position, -b.angle), &normal) <= 0)
+      return static_cast<int>(k);
+  }
+  return -1;
 }
 void World::set_substeps(const SubstepPolicy& policy) {
   state_->settings.substeps = policy;

@@ -91,6 +91,7 @@ struct WorldState {
   // Transient inputs and outputs (not saved).
   std::unique_ptr<BodyEngine> engine;  // Box2D, rebuilt from `bodies` every step
   UserForce user_force;
+  BodyGrab body_grab;
   std::vector<std::string> messages;
   int threads = 0;
   std::unique_ptr<ThreadPool> pool;
