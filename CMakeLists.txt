@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(OOZE_BUILD_TESTS "Build the tests" ON)
+option(OOZE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(OOZE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OOZE_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
@@ -109,6 +110,11 @@ set_target_properties(ooze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 if(OOZE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# Micro-benchmarks of the solver's passes (bench/): built, never run by ctest.
+if(OOZE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()
 
 # Installation: library, headers, CMake package, binary, scenes.

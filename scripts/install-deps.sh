@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   nlohmann-json3-dev libcli11-dev libbox2d-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
   libsdl2-dev libepoxy-dev libimgui-dev libstb-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri

@@ -423,6 +423,7 @@ void Sandbox::handle_event(const SDL_Event& e) {
         grabbing_ = body >= 0;
         if (grabbing_)
           action("grab", sim_->post([body, at](World& w) {
+            if (static_cast<size_t>(body) >= w.bodies().size()) return;  // reset meanwhile
             const BodyState& b = w.bodies()[body];
             BodyGrab g;
             g.active = true;

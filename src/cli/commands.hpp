@@ -22,5 +22,6 @@ Runner add_check_command(CLI::App& app);
 Runner add_scenes_command(CLI::App& app);
 Runner add_render_command(CLI::App& app);
 Runner add_view_command(CLI::App& app);
+Runner add_bench_command(CLI::App& app);
 
 }  // namespace ooze::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add(ooze::cli::add_scenes_command, "scenes");
   add(ooze::cli::add_render_command, "render");
   add(ooze::cli::add_view_command, "view");
+  add(ooze::cli::add_bench_command, "bench");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -50,11 +50,14 @@ void build_boundary_table(WorldState& s) {
 
 void find_body_boundaries(WorldState& s) {
   const size_t n = s.n();
+  if (s.bodies.empty() || !s.engine) {
+    s.boundary_body.clear();  // the relaxation skips the boundary for empty arrays
+    return;
+  }
   s.boundary_body.assign(n, -1);
   s.boundary_distance.resize(n);
   s.boundary_nx.resize(n);
   s.boundary_ny.resize(n);
-  if (s.bodies.empty() || !s.engine) return;
   const float h = s.settings.h, r_c = s.collision_radius;
   const int nx = s.grid.nx();
   for (size_t k = 0; k < s.bodies.size(); ++k) {

@@ -15,32 +15,56 @@
 // A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
 // material's surface tension, and between different materials their cohesion,
 // so immiscible fluids keep an interface (MODEL.md section 4).
+//
+// Both passes run eight neighbour candidates at a time (simd.hpp); the plain
+// scalar version is density_relaxation_reference.cpp, and a test holds the two
+// to float rounding. A world of one material takes a path without the
+// per-pair table lookups.
+#include <algorithm>
 #include <cmath>
 
+#include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
 
 namespace {
+
 constexpr size_t kGrain = 1024;
+using simd::vfloat;
+using simd::vint;
+
+// Copies v into a buffer with kLanes more elements after it (set to pad), so
+// that eight-wide loads at the end of a candidate range stay in bounds.
+void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
+  out.resize(v.size() + simd::kLanes);
+  std::copy(v.begin(), v.end(), out.begin());
+  std::fill(out.begin() + v.size(), out.end(), pad);
 }
 
-void relax_density(WorldState& s, float dt) {
+}  // namespace
+
+void relaxation_displacements(WorldState& s, float dt) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const float dt2 = dt * dt;
   const size_t nm = s.nmat();
-  const float* x = s.p.x.data();
-  const float* y = s.p.y.data();
+  // Far-away padding: a padded lane is never within h of anything.
+  padded_copy(s.p.x, s.pad_x, 1e30f);
+  padded_copy(s.p.y, s.pad_y, 1e30f);
+  const float* x = s.pad_x.data();
+  const float* y = s.pad_y.data();
   const uint16_t* mat = s.p.material.data();
   const uint32_t* id = s.p.id.data();
-  s.pressure.resize(n);
-  s.pressure_near.resize(n);
+  s.pressure.assign(n + simd::kLanes, 0.0f);
+  s.pressure_near.assign(n + simd::kLanes, 0.0f);
   s.disp_x.resize(n);
   s.disp_y.resize(n);
   find_body_boundaries(s);
-  s.boundary_push_x.resize(n);
-  s.boundary_push_y.resize(n);
+  // Without bodies the boundary arrays stay empty (find_body_boundaries).
+  const bool near_bodies = !s.boundary_body.empty();
+  s.boundary_push_x.resize(near_bodies ? n : 0);
+  s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
 
@@ -48,66 +72,104 @@ void relax_density(WorldState& s, float dt) {
   for (size_t m = 0; m < nm; ++m)
     mass[m] = s.mc[m].mass;
   const float* attraction = s.pair_attraction.data();
+  bool one_material = true;
+  for (size_t i = 1; i < n && one_material; ++i)
+    one_material = mat[i] == mat[0];
+  // Per-particle mass, padded, for the lanes' gathers.
+  s.pad_mass.resize(n + simd::kLanes);
+  for (size_t i = 0; i < n; ++i)
+    s.pad_mass[i] = mass[mat[i]];
+  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  const float* pmass = s.pad_mass.data();
 
+  const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
+  const vfloat zero = simd::splat(0.0f);
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      const float xi = x[i], yi = y[i];
-      float rho = 0, rho_near = 0;
+      const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
+      const vint self = simd::splat_int(static_cast<int32_t>(i));
+      vfloat rho = zero, rho_near = zero;
       for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        for (uint32_t j = b; j < e; ++j) {
-          const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
-          const float a = (r2 < h2 && j != i) ? 1.0f - std::sqrt(r2) * inv_h : 0.0f;  // 1 - q
-          rho += a * a;           // Alg. 2 line 8
-          rho_near += a * a * a;  // Alg. 2 line 9
+        const vint last = simd::splat_int(static_cast<int32_t>(e));
+        for (uint32_t j = b; j < e; j += simd::kLanes) {
+          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+          const vfloat r2 = dx * dx + dy * dy;
+          const vint lane = simd::lane_index(static_cast<int32_t>(j));
+          const vint on = (r2 < h2v) & (lane < last) & (lane != self);
+          const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
+          rho += a * a;                                                            // Alg. 2 line 8
+          rho_near += a * a * a;                                                   // Alg. 2 line 9
         }
       });
-      if (s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
+      float rho_i = simd::sum(rho), rho_near_i = simd::sum(rho_near);
+      if (near_bodies &&
+          s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
         const BoundaryTable& t = s.boundary_table;
-        rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
-        rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
+        rho_i += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
+        rho_near_i += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
       }
       const MaterialConstants& m = s.mc[mat[i]];
-      pressure[i] = m.k * (rho - m.rho0);      // Alg. 2 line 11
-      pressure_near[i] = m.k_near * rho_near;  // Alg. 2 line 12
+      pressure[i] = m.k * (rho_i - m.rho0);      // Alg. 2 line 11
+      pressure_near[i] = m.k_near * rho_near_i;  // Alg. 2 line 12
     }
   });
 
   float* disp_x = s.disp_x.data();
   float* disp_y = s.disp_y.data();
   const float coincident = 1e-6f * h;
+  const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
+  const float uniform_attraction = n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f;
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
-      const float mass_i = mass[mi], xi = x[i], yi = y[i];
-      const float p_i = pressure[i], p_near_i = pressure_near[i];
-      float dx_sum = 0, dy_sum = 0;
-      int coincident_pairs = 0;
-      // D_ij for one pair, given its direction (ux, uy) and 1 - q.
-      auto share = [&](uint32_t j, float a) {
-        const size_t mj = mat[j];
-        // Alg. 2 line 18, both particles' pressures: D_ij
-        float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
-        const float attract = attraction[mi * nm + mj];
-        d = d < 0 ? d * attract : d;
-        return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, mass-aware
-      };
+      const float mass_i = mass[mi];
+      const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
+      const vfloat p_i = simd::splat(pressure[i]), p_near_i = simd::splat(pressure_near[i]);
+      const vfloat mass_iv = simd::splat(mass_i);
+      const vint self = simd::splat_int(static_cast<int32_t>(i));
+      vfloat sum_x = zero, sum_y = zero;
+      bool coincident_pairs = false;
       for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        for (uint32_t j = b; j < e; ++j) {
-          const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
-          const float r = std::sqrt(r2);
-          const float inv_r = 1.0f / (r > coincident ? r : coincident);
-          const float a = ((r2 < h2) & (j != i)) ? 1.0f - r * inv_h : 0.0f;  // 1 - q, 0 beyond h
-          const float d = share(j, a);
-          dx_sum -= d * dx * inv_r;
-          dy_sum -= d * dy * inv_r;
-          coincident_pairs += (r < coincident) & (j != i);
+        const vint last = simd::splat_int(static_cast<int32_t>(e));
+        for (uint32_t j = b; j < e; j += simd::kLanes) {
+          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+          const vfloat r2 = dx * dx + dy * dy;
+          const vfloat r = simd::sqrt(r2);
+          const vint lane = simd::lane_index(static_cast<int32_t>(j));
+          const vint on = (r2 < h2v) & (lane < last) & (lane != self);
+          const vfloat inv_r = one / simd::max(r, coincident_v);
+          const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
+          // Alg. 2 line 18, both particles' pressures: D_ij
+          vfloat d = dt2v * ((p_i + simd::load(pressure + j)) * a +
+                             (p_near_i + simd::load(pressure_near + j)) * a * a);
+          vfloat attract, mass_j = simd::load(pmass + j);
+          if (one_material) {
+            attract = simd::splat(uniform_attraction);
+          } else {
+            for (int k = 0; k < simd::kLanes; ++k)
+              attract[k] =
+                  (lane[k] < static_cast<int32_t>(e)) ? attraction[mi * nm + mat[j + k]] : 1.0f;
+          }
+          d = simd::select(d < zero, d * attract, d);
+          const vfloat share = d * mass_j / (mass_iv + mass_j);  // lines 19-20, mass-aware
+          sum_x -= share * dx * inv_r;
+          sum_y -= share * dy * inv_r;
+          coincident_pairs = coincident_pairs || simd::any(on & (r < coincident_v));
         }
       });
-      if (coincident_pairs > 0) {
+      float dx_sum = simd::sum(sum_x), dy_sum = simd::sum(sum_y);
+      if (coincident_pairs) {
         // Rare: particles on top of each other get a fixed pair direction.
+        auto share = [&](uint32_t j, float a) {
+          const size_t mj = mat[j];
+          float d = dt2 * ((pressure[i] + pressure[j]) * a +
+                           (pressure_near[i] + pressure_near[j]) * a * a);
+          d = d < 0 ? d * attraction[mi * nm + mj] : d;
+          return d * mass[mj] / (mass_i + mass[mj]);
+        };
         for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
           for (uint32_t j = b; j < e; ++j) {
-            const float dx = x[j] - xi, dy = y[j] - yi, r = std::sqrt(dx * dx + dy * dy);
+            const float dx = x[j] - x[i], dy = y[j] - y[i], r = std::sqrt(dx * dx + dy * dy);
             if (r >= coincident || j == i) continue;
             const Vec2 u = coincident_direction(id[i], id[j]);
             const float d = share(j, 1.0f - r * inv_h);
@@ -116,12 +178,11 @@ void relax_density(WorldState& s, float dt) {
           }
         });
       }
-      s.boundary_push_x[i] = s.boundary_push_y[i] = 0;
-      if (s.boundary_body[i] >= 0) {
+      if (near_bodies && s.boundary_body[i] >= 0) {
         const BoundaryTable& t = s.boundary_table;
         const float dist = s.boundary_distance[i];
-        float d = dt2 * (p_i * BoundaryTable::lookup(t.push, t.step, dist) +
-                         p_near_i * BoundaryTable::lookup(t.near_push, t.step, dist));
+        float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
+                         pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
         d = d < 0 ? d * attraction[mi * nm + mi] : d;
         s.boundary_push_x[i] = d * s.boundary_nx[i];
         s.boundary_push_y[i] = d * s.boundary_ny[i];
@@ -132,6 +193,10 @@ void relax_density(WorldState& s, float dt) {
       disp_y[i] = dy_sum;
     }
   });
+}
+
+void relax_density(WorldState& s, float dt) {
+  relaxation_displacements(s, dt);
   apply_displacements(s);
   apply_boundary_reactions(s, dt);
 }

@@ -33,14 +33,21 @@ void adjust_springs(WorldState& s, float dt) {
   s.threads_pool().parallel_for(0, n, kBlock, [&](size_t begin, size_t end) {
     BlockOutput& o = out[begin / kBlock];
     o.count.assign(end - begin, 0);
+    std::vector<uint32_t> linked;
     for (size_t i = begin; i < end; ++i) {
       const MaterialConstants& m = s.mc[p.material[i]];
       if (m.springs == SpringMode::kNone) continue;
       const size_t first = o.partner.size();
+      // The current indices of i's partners, sorted: the search for new
+      // springs below walks them alongside the neighbours (which come in
+      // increasing index order) instead of scanning every spring for every
+      // neighbour.
+      linked.clear();
       // Existing springs: plastic flow of the rest length, then removal.
       for (uint32_t k = old.offset[i]; k < old.offset[i + 1]; ++k) {
         const uint32_t j = s.index_of_id[old.partner[k]];
         if (j == kNoIndex) continue;  // the partner was removed
+        linked.push_back(j);
         const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
         const float r = std::sqrt(dx * dx + dy * dy);
         float rest = old.rest[k];
@@ -59,15 +66,17 @@ void adjust_springs(WorldState& s, float dt) {
       }
       // New springs with rest length r_ij (Alg. 4 line 5): plastic materials with
       // every neighbour, elastic ones only when one of the pair is newborn (5.1).
+      std::sort(linked.begin(), linked.end());
+      size_t next_linked = 0;
       for_each_neighbour(s, p.x.data(), p.y.data(), i, h2,
                          [&](uint32_t j, float dx, float dy, float) {
+                           while (next_linked < linked.size() && linked[next_linked] < j)
+                             ++next_linked;
+                           if (next_linked < linked.size() && linked[next_linked] == j) return;
                            if (p.material[j] != p.material[i]) return;
                            if (m.springs == SpringMode::kElastic && !p.newborn[i] && !p.newborn[j])
                              return;
-                           const uint32_t pid = p.id[j];
-                           for (uint32_t k = old.offset[i]; k < old.offset[i + 1]; ++k)
-                             if (old.partner[k] == pid) return;
-                           o.partner.push_back(pid);
+                           o.partner.push_back(p.id[j]);
                            o.rest.push_back(std::sqrt(dx * dx + dy * dy));
                          });
       o.count[i - begin] = static_cast<uint32_t>(o.partner.size() - first);

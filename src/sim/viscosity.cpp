@@ -21,9 +21,14 @@
 // particle's approach velocity is reversed: the limit of infinite viscosity is
 // a locally rigid motion rather than an explosion. The first pass is skipped
 // when a bound shows every F_i < 1 (thin fluids such as water).
+//
+// Both passes run eight neighbour candidates at a time (simd.hpp); the plain
+// scalar version is viscosity_reference.cpp, and a test holds the two to float
+// rounding.
 #include <algorithm>
 #include <cmath>
 
+#include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
@@ -32,23 +37,44 @@ namespace {
 constexpr size_t kGrain = 1024;
 // Bound on sum_j (1 - q) in a compressed fluid, as a multiple of its lattice value.
 constexpr float kCompressionBound = 4.0f;
+using simd::vfloat;
+using simd::vint;
+
+void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
+  out.resize(v.size() + simd::kLanes);
+  std::copy(v.begin(), v.end(), out.begin());
+  std::fill(out.begin() + v.size(), out.end(), pad);
+}
+
+// The lanes' per-pair values of a materials x materials table.
+vfloat gather_pair(const float* table, size_t row, const uint16_t* mat, uint32_t j, uint32_t end,
+                   size_t nm) {
+  vfloat v = simd::splat(0.0f);
+  for (int k = 0; k < simd::kLanes; ++k)
+    v[k] = j + k < end ? table[row * nm + mat[j + k]] : 0.0f;
+  return v;
+}
 }  // namespace
 
-void apply_viscosity(WorldState& s, float dt) {
+void viscosity_impulses(WorldState& s, float dt) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const size_t nm = s.nmat();
-  const float* x = s.p.x.data();
-  const float* y = s.p.y.data();
-  const float* vx = s.p.vx.data();
-  const float* vy = s.p.vy.data();
+  padded_copy(s.p.x, s.pad_x, 1e30f);  // far away: a padded lane is never within h
+  padded_copy(s.p.y, s.pad_y, 1e30f);
+  padded_copy(s.p.vx, s.pad_vx, 0.0f);
+  padded_copy(s.p.vy, s.pad_vy, 0.0f);
+  const float* x = s.pad_x.data();
+  const float* y = s.pad_y.data();
+  const float* vx = s.pad_vx.data();
+  const float* vy = s.pad_vy.data();
   const uint16_t* mat = s.p.material.data();
   const float* pair_sigma = s.pair_sigma.data();
   const float* pair_beta = s.pair_beta.data();
   std::vector<float> mass(nm);
   for (size_t m = 0; m < nm; ++m)
     mass[m] = s.mc[m].mass;
-  s.damping.resize(n);
+  s.damping.assign(n + simd::kLanes, 0.0f);
   s.dvx.resize(n);
   s.dvy.resize(n);
   float* damping = s.damping.data();
@@ -70,27 +96,56 @@ void apply_viscosity(WorldState& s, float dt) {
   const bool may_overshoot =
       dt * (sigma_max + beta_max * 2.0f * std::sqrt(v2)) * kernel_sum >= 1.0f;
 
+  bool one_material = true;
+  for (size_t i = 1; i < n && one_material; ++i)
+    one_material = mat[i] == mat[0];
+  s.pad_mass.resize(n + simd::kLanes);
+  for (size_t i = 0; i < n; ++i)
+    s.pad_mass[i] = mass[mat[i]];
+  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  const float* pmass = s.pad_mass.data();
+  const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);
+  const vfloat tiny = simd::splat(1e-12f);
+  // The pair's sigma and beta for eight candidates.
+  auto pair_params = [&](size_t mi, uint32_t j, uint32_t e, vfloat* sigma, vfloat* beta) {
+    if (one_material) {
+      *sigma = simd::splat(pair_sigma[mi * nm + mi]);
+      *beta = simd::splat(pair_beta[mi * nm + mi]);
+    } else {
+      *sigma = gather_pair(pair_sigma, mi, mat, j, e, nm);
+      *beta = gather_pair(pair_beta, mi, mat, j, e, nm);
+    }
+  };
+
   // Pass 1: the damping factor F_i of each particle.
   if (may_overshoot) {
     s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         const size_t mi = mat[i];
-        const float mass_i = mass[mi], xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
-        float f = 0;
+        const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
+                     vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
+        const vint self = simd::splat_int(static_cast<int32_t>(i));
+        vfloat f = zero;
         for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-          for (uint32_t j = b; j < e; ++j) {
-            const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
-            const float r = std::sqrt(r2);
-            const float a = std::max(0.0f, 1.0f - r * inv_h);  // 0 beyond h
-            const float u = ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy) / (r > 1e-12f ? r : 1e-12f);
-            const float inward = u > 0.0f ? u : 0.0f;
-            const size_t pair = mi * nm + mat[j];
-            const float on = ((r2 < h2) & (j != i)) ? 1.0f : 0.0f;
-            f += on * dt * a * (pair_sigma[pair] + pair_beta[pair] * inward) * mass[mat[j]] /
-                 (mass_i + mass[mat[j]]);
+          const vint last = simd::splat_int(static_cast<int32_t>(e));
+          for (uint32_t j = b; j < e; j += simd::kLanes) {
+            const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+            const vfloat r2 = dx * dx + dy * dy, r = simd::sqrt(r2);
+            const vint lane = simd::lane_index(static_cast<int32_t>(j));
+            const vint on = (r2 < h2v) & (lane < last) & (lane != self);
+            const vfloat a = simd::max(zero, one - r * inv_hv);  // 0 beyond h
+            const vfloat u = ((vxi - simd::load(vx + j)) * dx + (vyi - simd::load(vy + j)) * dy) /
+                             simd::max(r, tiny);
+            const vfloat inward = simd::max(u, zero);
+            vfloat sigma, beta;
+            pair_params(mi, j, e, &sigma, &beta);
+            const vfloat mass_j = simd::load(pmass + j);
+            f += simd::select(on, dtv * a * (sigma + beta * inward) * mass_j / (mass_i + mass_j),
+                              zero);
           }
         });
-        damping[i] = f;
+        damping[i] = simd::sum(f);
       }
     });
   }
@@ -99,35 +154,45 @@ void apply_viscosity(WorldState& s, float dt) {
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
-      const float mass_i = mass[mi], xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
-      const float damping_i = may_overshoot ? damping[i] : 0.0f;
-      float dvxi = 0, dvyi = 0;
+      const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
+                   vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
+      const vfloat damping_i = simd::splat(may_overshoot ? damping[i] : 0.0f);
+      vfloat dvxi = zero, dvyi = zero;
       for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        for (uint32_t j = b; j < e; ++j) {
-          const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
-          const float r = std::max(std::sqrt(r2), 1e-12f);
-          const float nx = dx / r, ny = dy / r;
+        const vint last = simd::splat_int(static_cast<int32_t>(e));
+        for (uint32_t j = b; j < e; j += simd::kLanes) {
+          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+          const vfloat r2 = dx * dx + dy * dy;
+          const vfloat r = simd::max(simd::sqrt(r2), tiny);
+          const vfloat nx = dx / r, ny = dy / r;
           // Alg. 5 line 5: radial velocity; the quadratic term only for approaching pairs.
-          const float u = (vxi - vx[j]) * nx + (vyi - vy[j]) * ny;
-          const float inward = u > 0.0f ? u : 0.0f;
-          const float a = (r2 < h2) ? 1.0f - r * inv_h : 0.0f;  // 1 - q, 0 beyond h
-          const size_t mj = mat[j];
-          const size_t pair = mi * nm + mj;
-          const float scale = may_overshoot ? 1.0f / std::max({1.0f, damping_i, damping[j]}) : 1.0f;
+          const vfloat u = (vxi - simd::load(vx + j)) * nx + (vyi - simd::load(vy + j)) * ny;
+          const vfloat inward = simd::max(u, zero);
+          const vint lane = simd::lane_index(static_cast<int32_t>(j));
+          const vint on = (r2 < h2v) & (lane < last);  // j == i has dx = dy = 0: adds nothing
+          const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
+          vfloat sigma, beta;
+          pair_params(mi, j, e, &sigma, &beta);
+          const vfloat scale =
+              may_overshoot ? one / simd::max(one, simd::max(damping_i, simd::load(damping + j)))
+                            : one;
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
-          const float impulse =
-              scale * dt * a * (pair_sigma[pair] * u + pair_beta[pair] * inward * inward);
-          const float share = impulse * mass[mj] / (mass_i + mass[mj]);  // line 9, mass-aware
-          // j == i has dx = dy = 0, so it adds nothing.
+          const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
+          const vfloat mass_j = simd::load(pmass + j);
+          const vfloat share = impulse * mass_j / (mass_i + mass_j);  // line 9, mass-aware
           dvxi -= share * nx;
           dvyi -= share * ny;
         }
       });
-      s.dvx[i] = dvxi;
-      s.dvy[i] = dvyi;
+      s.dvx[i] = simd::sum(dvxi);
+      s.dvy[i] = simd::sum(dvyi);
     }
   });
+}
 
+void apply_viscosity(WorldState& s, float dt) {
+  viscosity_impulses(s, dt);
+  const size_t n = s.n();
   float* wvx = s.p.vx.data();
   float* wvy = s.p.vy.data();
   s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {

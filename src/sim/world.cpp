@@ -206,7 +206,10 @@ size_t remove_particles_inside_body(WorldState& s, size_t k) {
   for (size_t i = 0; i < s.n(); ++i) {
     Vec2 n;
     const Vec2 local = rotate(Vec2{s.p.x[i], s.p.y[i]} - b.position, -b.angle);
-    if (shape.distance(local, &n) < 0) {
+    // The shape is grown by the collision radius r_c. A particle resting on the
+    // body sits at r_c from its surface, give or take rounding; only those
+    // nearer than r_c / 2 are in its way (a saved scene reloads whole).
+    if (shape.distance(local, &n) < -0.5f * s.collision_radius) {
       s.keep[i] = 0;
       ++removed;
     }

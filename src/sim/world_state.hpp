@@ -125,6 +125,8 @@ struct WorldState {
   // Displacement of the current pass, and the sum of all position corrections
   // since the prediction (see apply_displacements).
   std::vector<float> disp_x, disp_y, corr_x, corr_y;
+  // Copies with simd::kLanes of padding, for the vectorised neighbour loops.
+  std::vector<float> pad_x, pad_y, pad_vx, pad_vy, pad_mass;
   std::vector<uint8_t> keep;
 
   size_t n() const { return p.size(); }
@@ -202,19 +204,27 @@ inline void for_each_neighbour(const WorldState& s, const float* px, const float
 }
 
 // The stages, one file each (src/sim/<stage>.cpp).
-void emit_and_remove(WorldState& s, float dt);             // sources_and_drains.cpp
-void sort_by_cell(WorldState& s);                          // world.cpp
-void apply_forces(WorldState& s, float dt);                // forces.cpp
-void apply_viscosity(WorldState& s, float dt);             // viscosity.cpp
-void predict_positions(WorldState& s, float dt);           // forces.cpp
-void adjust_springs(WorldState& s, float dt);              // springs.cpp
-void apply_spring_displacements(WorldState& s, float dt);  // springs.cpp
-void relax_density(WorldState& s, float dt);               // density_relaxation.cpp
-void build_boundary_table(WorldState& s);                  // body_boundary.cpp
-void find_body_boundaries(WorldState& s);                  // body_boundary.cpp
-void apply_boundary_reactions(WorldState& s, float dt);    // body_boundary.cpp
-void couple_bodies(WorldState& s, float dt);               // body_coupling.cpp
-void resolve_collisions(WorldState& s, float dt);          // collisions.cpp
+void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
+void sort_by_cell(WorldState& s);               // world.cpp
+void apply_forces(WorldState& s, float dt);     // forces.cpp
+void apply_viscosity(WorldState& s, float dt);  // viscosity.cpp
+// The velocity changes of apply_viscosity (dvx, dvy), not applied; and the plain
+// scalar version the tests compare them with.
+void viscosity_impulses(WorldState& s, float dt);            // viscosity.cpp
+void viscosity_impulses_reference(WorldState& s, float dt);  // viscosity_reference.cpp
+void predict_positions(WorldState& s, float dt);             // forces.cpp
+void adjust_springs(WorldState& s, float dt);                // springs.cpp
+void apply_spring_displacements(WorldState& s, float dt);    // springs.cpp
+void relax_density(WorldState& s, float dt);                 // density_relaxation.cpp
+// The displacements of relax_density (disp_x, disp_y, boundary pushes), not applied;
+// and the plain scalar version the tests compare them with.
+void relaxation_displacements(WorldState& s, float dt);            // density_relaxation.cpp
+void relaxation_displacements_reference(WorldState& s, float dt);  // *_reference.cpp
+void build_boundary_table(WorldState& s);                          // body_boundary.cpp
+void find_body_boundaries(WorldState& s);                          // body_boundary.cpp
+void apply_boundary_reactions(WorldState& s, float dt);            // body_boundary.cpp
+void couple_bodies(WorldState& s, float dt);                       // body_coupling.cpp
+void resolve_collisions(WorldState& s, float dt);                  // collisions.cpp
 // x += disp and corr += disp: the position corrections of springs, relaxation
 // and collisions are summed apart from the positions, so that the velocity
 // update v = (x - x_prev) / dt can be done as v = v_predicted + corr / dt. The

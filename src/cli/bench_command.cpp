@@ -1,0 +1,295 @@
+// ooze bench: throughput of the solver on the workloads of bench_workloads.hpp.
+// Each run (workload, particle count, thread count) happens in a child process
+// of its own, so that its peak resident memory is its own.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli/bench_workloads.hpp"
+#include "cli/commands.hpp"
+#include "ooze/stats.hpp"
+#include "ooze/world.hpp"
+
+namespace ooze::cli {
+
+namespace {
+
+struct BenchOptions {
+  std::string workload = "water";
+  std::vector<size_t> particles{10000, 100000};
+  std::vector<int> threads{1, 2};
+  int substeps = 0;
+  int repeat = 3;
+  int warmup_steps = 10;
+  int min_substeps = 60;
+  std::string json;
+};
+
+// A run whose physics broke is reported as failed, not as fast.
+constexpr double kMaxDensityError = 0.10;
+
+// Mean number of neighbours within h, by a grid of cells of h.
+double mean_neighbours(const World& w) {
+  const float h = w.settings().h, h2 = h * h;
+  const int nx = std::max(1, static_cast<int>(std::ceil(w.settings().width / h)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(w.settings().height / h)));
+  const size_t n = w.particle_count();
+  std::vector<std::vector<uint32_t>> cells(static_cast<size_t>(nx) * ny);
+  auto cell = [&](size_t i, int* cx, int* cy) {
+    *cx = std::clamp(static_cast<int>(w.x()[i] / h), 0, nx - 1);
+    *cy = std::clamp(static_cast<int>(w.y()[i] / h), 0, ny - 1);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    int cx, cy;
+    cell(i, &cx, &cy);
+    cells[cy * nx + cx].push_back(static_cast<uint32_t>(i));
+  }
+  double pairs = 0;
+  for (size_t i = 0; i < n; ++i) {
+    int cx, cy;
+    cell(i, &cx, &cy);
+    for (int y = std::max(0, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= std::min(nx - 1, cx + 1); ++x)
+        for (uint32_t j : cells[y * nx + x]) {
+          const float dx = w.x()[j] - w.x()[i], dy = w.y()[j] - w.y()[i];
+          if (j != i && dx * dx + dy * dy < h2) ++pairs;
+        }
+  }
+  return n ? pairs / n : 0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// One run, in the child process: warm up, then time `repeat` spans of at least
+// min_substeps substeps each.
+nlohmann::json run_one(const BenchOptions& o, Workload workload, size_t particles, int threads) {
+  using Clock = std::chrono::steady_clock;
+  World world(make_bench_config(workload, particles, threads, o.substeps));
+  for (int k = 0; k < o.warmup_steps && !world.failed(); ++k)
+    world.step();
+  world.reset_stage_timings();
+  std::vector<double> ms_per_substep;
+  int64_t substeps_total = 0, steps_total = 0;
+  for (int r = 0; r < o.repeat && !world.failed(); ++r) {
+    int substeps = 0;
+    const auto start = Clock::now();
+    while (substeps < o.min_substeps && !world.failed()) {
+      world.step();
+      substeps += world.last_substeps();
+      ++steps_total;
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    ms_per_substep.push_back(ms / std::max(1, substeps));
+    substeps_total += substeps;
+  }
+  const WorldStats st = compute_stats(world);
+  nlohmann::json j;
+  j["workload"] = workload_name(workload);
+  j["particles"] = world.particle_count();
+  j["threads"] = world.threads();
+  j["substeps"] = steps_total ? static_cast<double>(substeps_total) / steps_total : 0.0;
+  j["substep_policy"] = o.substeps > 0 ? std::to_string(o.substeps) + " fixed" : "adaptive";
+  const double med = ms_per_substep.empty() ? 0 : median(ms_per_substep);
+  j["ms_per_substep"] = {
+      {"median", med},
+      {"min", ms_per_substep.empty()
+                  ? 0
+                  : *std::min_element(ms_per_substep.begin(), ms_per_substep.end())},
+      {"max", ms_per_substep.empty()
+                  ? 0
+                  : *std::max_element(ms_per_substep.begin(), ms_per_substep.end())},
+      {"samples", ms_per_substep}};
+  j["particle_substeps_per_second"] = med > 0 ? world.particle_count() / (med / 1000.0) : 0.0;
+  j["neighbors_per_particle"] = mean_neighbours(world);
+  j["rest_neighbors"] = world.rest_neighbour_count();
+  const auto stage = world.stage_milliseconds();
+  const double per = 1.0 / std::max<int64_t>(1, world.timed_substeps());
+  auto ms = [&](Stage s) { return stage[static_cast<size_t>(s)] * per; };
+  double total = 0;
+  for (double v : stage)
+    total += v * per;
+  const double named = ms(Stage::kGrid) + ms(Stage::kViscosity) + ms(Stage::kSprings) +
+                       ms(Stage::kRelaxation) + ms(Stage::kBodies);
+  j["stages"] = {{"grid", ms(Stage::kGrid)},       {"viscosity", ms(Stage::kViscosity)},
+                 {"springs", ms(Stage::kSprings)}, {"relaxation", ms(Stage::kRelaxation)},
+                 {"bodies", ms(Stage::kBodies)},   {"other", total - named}};
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  j["peak_rss_bytes"] = static_cast<int64_t>(usage.ru_maxrss) * 1024;
+  j["nan_count"] = st.nan_count;
+  j["outside_count"] = st.outside_count;
+  j["density_error_mean"] = st.density_error_mean;
+  std::string why;
+  if (world.failed())
+    why = world.failure().reason;
+  else if (st.nan_count > 0)
+    why = "NaN";
+  else if (st.outside_count > 0)
+    why = "particles outside the domain";
+  else if (st.density_error_mean > kMaxDensityError)
+    why = "density error over 10%";
+  j["failed"] = !why.empty();
+  j["failure"] = why;
+  return j;
+}
+
+// Runs run_one in a child process and returns its JSON (or a failure record).
+nlohmann::json run_in_child(const BenchOptions& o, Workload w, size_t particles, int threads) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("cannot make a pipe");
+  std::cout.flush();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    std::string text;
+    try {
+      text = run_one(o, w, particles, threads).dump();
+    } catch (const std::exception& e) {
+      text = nlohmann::json{{"error", e.what()}}.dump();
+    }
+    size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t k = write(fds[1], text.data() + done, text.size() - done);
+      if (k <= 0) break;
+      done += static_cast<size_t>(k);
+    }
+    close(fds[1]);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t k; (k = read(fds[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<size_t>(k));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || j.contains("error")) {
+    nlohmann::json f{
+        {"workload", workload_name(w)},
+        {"particles", particles},
+        {"threads", threads},
+        {"failed", true},
+        {"failure", j.is_discarded() ? "the run crashed (status " + std::to_string(status) + ")"
+                                     : j["error"].get<std::string>()}};
+    return f;
+  }
+  return j;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+int bench(const BenchOptions& o) {
+  const char* cmd = "ooze bench";
+  Workload workload;
+  if (!parse_workload(o.workload, &workload)) {
+    std::cerr << cmd << ": --workload must be water, slime or bodies, got \"" << o.workload
+              << "\"\n";
+    return kExitBadInput;
+  }
+  for (size_t n : o.particles)
+    if (n < 100 || n > 20000000) {
+      std::cerr << cmd << ": --particles must each be 100 to 20,000,000, got " << n << "\n";
+      return kExitBadInput;
+    }
+  for (int t : o.threads)
+    if (t < 1 || t > 256) {
+      std::cerr << cmd << ": --threads must each be 1 to 256, got " << t << "\n";
+      return kExitBadInput;
+    }
+  if (o.repeat < 1 || o.substeps < 0 || o.min_substeps < 1 || o.warmup_steps < 0) {
+    std::cerr << cmd << ": --repeat and --min-substeps must be >= 1, --substeps and "
+              << "--warmup-steps >= 0\n";
+    return kExitBadInput;
+  }
+  if (!o.json.empty()) {
+    std::ofstream probe(o.json, std::ios::app);
+    if (!probe) {
+      std::cerr << cmd << ": --json " << o.json << ": cannot open for writing\n";
+      return kExitBadInput;
+    }
+  }
+  std::printf(
+      "ooze bench: %s, %s (%u hardware threads); substeps %s; %d repeats of >= %d "
+      "substeps after %d warm-up steps\n",
+      o.workload.c_str(), cpu_model().c_str(), std::thread::hardware_concurrency(),
+      o.substeps > 0 ? std::to_string(o.substeps).c_str() : "adaptive", o.repeat, o.min_substeps,
+      o.warmup_steps);
+  std::printf("%10s %7s %9s %10s %10s %8s %9s %9s %10s  %s\n", "particles", "threads", "substeps",
+              "ms/substep", "Mpart-sub/s", "neighb.", "dens.err", "RSS MB", "B/particle", "status");
+  nlohmann::json runs = nlohmann::json::array();
+  bool any_failed = false;
+  for (size_t n : o.particles)
+    for (int t : o.threads) {
+      const nlohmann::json r = run_in_child(o, workload, n, t);
+      runs.push_back(r);
+      const bool failed = r.value("failed", true);
+      any_failed = any_failed || failed;
+      if (r.contains("ms_per_substep")) {
+        std::printf("%10zu %7d %9.1f %10.3f %10.2f %8.1f %9.4f %9.1f %10.0f  %s\n",
+                    r["particles"].get<size_t>(), r["threads"].get<int>(),
+                    r["substeps"].get<double>(), r["ms_per_substep"]["median"].get<double>(),
+                    r["particle_substeps_per_second"].get<double>() / 1e6,
+                    r["neighbors_per_particle"].get<double>(),
+                    r["density_error_mean"].get<double>(),
+                    r["peak_rss_bytes"].get<double>() / 1048576.0,
+                    r["peak_rss_bytes"].get<double>() / r["particles"].get<double>(),
+                    failed ? ("FAILED: " + r["failure"].get<std::string>()).c_str() : "ok");
+      } else {
+        std::printf("%10zu %7d  FAILED: %s\n", n, t, r["failure"].get<std::string>().c_str());
+      }
+      std::fflush(stdout);
+    }
+  if (!runs.empty() && runs[0].contains("rest_neighbors"))
+    std::printf("rest neighbours per particle (lattice): %d; stages in the JSON\n",
+                runs[0]["rest_neighbors"].get<int>());
+  if (!o.json.empty()) {
+    nlohmann::json out{
+        {"machine",
+         {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
+        {"runs", runs}};
+    std::ofstream f(o.json);
+    f << out.dump(2) << "\n";
+  }
+  return any_failed ? kExitRunFailed : kExitOk;
+}
+
+}  // namespace
+
+Runner add_bench_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("bench", "Measure solver throughput (particle-substeps/s)");
+  auto o = std::make_shared<BenchOptions>();
+  cmd->add_option("--workload", o->workload, "water, slime or bodies (default water)");
+  cmd->add_option("--particles", o->particles, "Particle counts, comma-separated")->delimiter(',');
+  cmd->add_option("--threads", o->threads, "Thread counts, comma-separated")->delimiter(',');
+  cmd->add_option("--substeps", o->substeps, "Fixed substeps per step (default: adaptive)");
+  cmd->add_option("--repeat", o->repeat, "Timed repeats per run; the median is reported");
+  cmd->add_option("--warmup-steps", o->warmup_steps, "Steps before timing (default 10)");
+  cmd->add_option("--min-substeps", o->min_substeps, "Substeps per timed repeat (default 60)");
+  cmd->add_option("--json", o->json, "Write the results as JSON to FILE");
+  return [o] { return bench(*o); };
+}
+
+}  // namespace ooze::cli

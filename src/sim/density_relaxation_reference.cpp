@@ -1,0 +1,144 @@
+// The plain scalar implementation of double density relaxation's displacements
+// (Clavet et al. 2005 Algorithm 2, mass-aware), kept as the reference that the
+// vectorised pass in density_relaxation.cpp is tested against
+// (tests/reference_passes_test.cpp). Not used by the solver.
+//
+// Double density relaxation, Clavet et al. 2005 Algorithm 2, mass-aware.
+//
+// Pass 1 computes, for each particle, the density rho_i = sum_j (1 - q)^2 and the
+// near-density rho_near_i = sum_j (1 - q)^3 (Alg. 2 lines 5-9), then the pressure
+// P_i = k (rho_i - rho0) and near-pressure P_near_i = k_near rho_near_i (lines 11-12).
+//
+// Pass 2 moves each particle by the displacements of all its pairs. In the
+// paper, particle i pushes every neighbour j by D = dt^2 (P_i (1 - q) + P_near_i
+// (1 - q)^2) r_ij, half to each side (lines 18-20); summed over both particles of
+// a pair this is D_ij = dt^2 ((P_i + P_j)(1 - q) + (P_near_i + P_near_j)(1 - q)^2),
+// which here is split in inverse proportion to mass: x_i -= D_ij m_j / (m_i + m_j)
+// (MODEL.md section 4). Each particle gathers from the state at the start of the
+// pass (Jacobi), so the result does not depend on the order or thread count.
+//
+// A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
+// material's surface tension, and between different materials their cohesion,
+// so immiscible fluids keep an interface (MODEL.md section 4).
+#include <cmath>
+
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+namespace {
+constexpr size_t kGrain = 1024;
+}
+
+void relaxation_displacements_reference(WorldState& s, float dt) {
+  const size_t n = s.n();
+  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
+  const float dt2 = dt * dt;
+  const size_t nm = s.nmat();
+  const float* x = s.p.x.data();
+  const float* y = s.p.y.data();
+  const uint16_t* mat = s.p.material.data();
+  const uint32_t* id = s.p.id.data();
+  s.pressure.resize(n);
+  s.pressure_near.resize(n);
+  s.disp_x.resize(n);
+  s.disp_y.resize(n);
+  find_body_boundaries(s);
+  // Without bodies the boundary arrays stay empty (find_body_boundaries).
+  const bool near_bodies = !s.boundary_body.empty();
+  s.boundary_push_x.resize(near_bodies ? n : 0);
+  s.boundary_push_y.resize(near_bodies ? n : 0);
+  float* pressure = s.pressure.data();
+  float* pressure_near = s.pressure_near.data();
+
+  std::vector<float> mass(nm);
+  for (size_t m = 0; m < nm; ++m)
+    mass[m] = s.mc[m].mass;
+  const float* attraction = s.pair_attraction.data();
+
+  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const float xi = x[i], yi = y[i];
+      float rho = 0, rho_near = 0;
+      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+        for (uint32_t j = b; j < e; ++j) {
+          const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
+          const float a = (r2 < h2 && j != i) ? 1.0f - std::sqrt(r2) * inv_h : 0.0f;  // 1 - q
+          rho += a * a;           // Alg. 2 line 8
+          rho_near += a * a * a;  // Alg. 2 line 9
+        }
+      });
+      if (near_bodies &&
+          s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
+        const BoundaryTable& t = s.boundary_table;
+        rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
+        rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
+      }
+      const MaterialConstants& m = s.mc[mat[i]];
+      pressure[i] = m.k * (rho - m.rho0);      // Alg. 2 line 11
+      pressure_near[i] = m.k_near * rho_near;  // Alg. 2 line 12
+    }
+  });
+
+  float* disp_x = s.disp_x.data();
+  float* disp_y = s.disp_y.data();
+  const float coincident = 1e-6f * h;
+  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const size_t mi = mat[i];
+      const float mass_i = mass[mi], xi = x[i], yi = y[i];
+      const float p_i = pressure[i], p_near_i = pressure_near[i];
+      float dx_sum = 0, dy_sum = 0;
+      int coincident_pairs = 0;
+      // D_ij for one pair, given its direction (ux, uy) and 1 - q.
+      auto share = [&](uint32_t j, float a) {
+        const size_t mj = mat[j];
+        // Alg. 2 line 18, both particles' pressures: D_ij
+        float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
+        const float attract = attraction[mi * nm + mj];
+        d = d < 0 ? d * attract : d;
+        return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, mass-aware
+      };
+      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+        for (uint32_t j = b; j < e; ++j) {
+          const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
+          const float r = std::sqrt(r2);
+          const float inv_r = 1.0f / (r > coincident ? r : coincident);
+          const float a = ((r2 < h2) & (j != i)) ? 1.0f - r * inv_h : 0.0f;  // 1 - q, 0 beyond h
+          const float d = share(j, a);
+          dx_sum -= d * dx * inv_r;
+          dy_sum -= d * dy * inv_r;
+          coincident_pairs += (r < coincident) & (j != i);
+        }
+      });
+      if (coincident_pairs > 0) {
+        // Rare: particles on top of each other get a fixed pair direction.
+        for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+          for (uint32_t j = b; j < e; ++j) {
+            const float dx = x[j] - xi, dy = y[j] - yi, r = std::sqrt(dx * dx + dy * dy);
+            if (r >= coincident || j == i) continue;
+            const Vec2 u = coincident_direction(id[i], id[j]);
+            const float d = share(j, 1.0f - r * inv_h);
+            dx_sum -= d * u.x - d * dx / coincident;  // replaces the main loop's term
+            dy_sum -= d * u.y - d * dy / coincident;
+          }
+        });
+      }
+      if (near_bodies && s.boundary_body[i] >= 0) {
+        const BoundaryTable& t = s.boundary_table;
+        const float dist = s.boundary_distance[i];
+        float d = dt2 * (p_i * BoundaryTable::lookup(t.push, t.step, dist) +
+                         p_near_i * BoundaryTable::lookup(t.near_push, t.step, dist));
+        d = d < 0 ? d * attraction[mi * nm + mi] : d;
+        s.boundary_push_x[i] = d * s.boundary_nx[i];
+        s.boundary_push_y[i] = d * s.boundary_ny[i];
+        dx_sum += s.boundary_push_x[i];
+        dy_sum += s.boundary_push_y[i];
+      }
+      disp_x[i] = dx_sum;
+      disp_y[i] = dy_sum;
+    }
+  });
+}
+
+}  // namespace ooze::detail

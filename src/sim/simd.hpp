@@ -1,0 +1,80 @@
+// Eight-lane float vectors (GCC vector extensions) for the neighbour loops.
+//
+// The compiler cannot vectorise a float sum over neighbours on its own: that
+// reorders the additions, which is only allowed under -fassociative-math, and
+// that flag breaks the exact antisymmetry of pair terms (CMakeLists.txt).
+// Here every pair term is computed by the same vector code, whichever
+// particle's loop it is in, so a pair's two terms stay exact negatives; each
+// particle sums its lanes in a fixed order, so results do not depend on the
+// thread count. With -march=native this is AVX2 or AVX-512; without, GCC lowers
+// the vectors to SSE or scalar code.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+namespace ooze::detail::simd {
+
+constexpr int kLanes = 8;
+using vfloat = float __attribute__((vector_size(32)));
+using vint = int32_t __attribute__((vector_size(32)));
+
+inline vfloat load(const float* p) {
+  vfloat v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+inline vfloat splat(float f) {
+  return vfloat{f, f, f, f, f, f, f, f};
+}
+
+inline vint splat_int(int32_t k) {
+  return vint{k, k, k, k, k, k, k, k};
+}
+
+// {first, first + 1, ..., first + 7}
+inline vint lane_index(int32_t first) {
+  return vint{first, first + 1, first + 2, first + 3, first + 4, first + 5, first + 6, first + 7};
+}
+
+inline vfloat sqrt(vfloat v) {
+#if defined(__AVX__)
+  __m256 m;
+  std::memcpy(&m, &v, sizeof m);
+  m = _mm256_sqrt_ps(m);
+  std::memcpy(&v, &m, sizeof v);
+  return v;
+#else
+  for (int k = 0; k < kLanes; ++k)
+    v[k] = std::sqrt(v[k]);
+  return v;
+#endif
+}
+
+// mask lanes (all bits set) take a, the others b.
+inline vfloat select(vint mask, vfloat a, vfloat b) {
+  return mask ? a : b;
+}
+
+inline vfloat max(vfloat a, vfloat b) {
+  return a > b ? a : b;
+}
+
+// The lanes' sum, always in the same order.
+inline float sum(vfloat v) {
+  return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+}
+
+inline bool any(vint mask) {
+  for (int k = 0; k < kLanes; ++k)
+    if (mask[k]) return true;
+  return false;
+}
+
+}  // namespace ooze::detail::simd
