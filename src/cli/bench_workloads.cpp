@@ -37,10 +37,18 @@ WorldConfig make_bench_config(Workload workload, size_t particles, int threads, 
   for (size_t m = 0; m < c.materials.size(); ++m)
     if (c.materials[m].name == (workload == Workload::kSlime ? "slime" : "water"))
       material = static_cast<int>(m);
-  const float s = c.settings.spacing;
-  // A column `columns` particles wide, as tall as it is wide, filling the
-  // lower-left quarter of a tank twice its width.
+  // A square column of water 1 m wide, filling the lower-left quarter of a
+  // 2 m tank, at the resolution that makes it N particles: the same physical
+  // dam break at every N. (At the default 2 cm spacing a million particles
+  // would be a 20 m column, which this soft water compresses by a third.)
+  // h stays 3 spacings (24 neighbours at rest), and the step shrinks with h so
+  // that a step keeps about as many substeps as at the default h.
   const size_t columns = static_cast<size_t>(std::ceil(std::sqrt(static_cast<double>(particles))));
+  const float s = 1.0f / static_cast<float>(columns);
+  const WorldSettings defaults;
+  c.settings.spacing = s;
+  c.settings.h = 3.0f * s;
+  c.settings.time_step = defaults.time_step * (c.settings.h / defaults.h);
   const float side = 2.0f * columns * s;
   c.settings.width = side;
   c.settings.height = side;

@@ -118,6 +118,7 @@ void relaxation_displacements(WorldState& s, float dt) {
   float* disp_y = s.disp_y.data();
   const float coincident = 1e-6f * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
+  const vfloat half = simd::splat(0.5f);
   const float uniform_attraction = n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f;
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
@@ -151,7 +152,8 @@ void relaxation_displacements(WorldState& s, float dt) {
                   (lane[k] < static_cast<int32_t>(e)) ? attraction[mi * nm + mat[j + k]] : 1.0f;
           }
           d = simd::select(d < zero, d * attract, d);
-          const vfloat share = d * mass_j / (mass_iv + mass_j);  // lines 19-20, mass-aware
+          // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
+          const vfloat share = one_material ? d * half : d * mass_j / (mass_iv + mass_j);
           sum_x -= share * dx * inv_r;
           sum_y -= share * dy * inv_r;
           coincident_pairs = coincident_pairs || simd::any(on & (r < coincident_v));

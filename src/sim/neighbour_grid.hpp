@@ -9,14 +9,23 @@
 #include <cstdint>
 #include <vector>
 
+namespace ooze {
+class ThreadPool;
+}
+
 namespace ooze::detail {
 
+// Cells are h high and h / kColumnsPerCell wide, sorted row by row. A row's
+// neighbour range then spans 2.5 h instead of the 3 h of square cells: a sixth
+// fewer candidates, and about a quarter fewer eight-lane iterations.
 class NeighbourGrid {
  public:
+  static constexpr int kColumnsPerCell = 2;
+
   void configure(float width, float height, float cell_size);
 
   uint32_t cell_of(float x, float y) const {
-    const int cx = std::clamp(static_cast<int>(x * inv_cell_), 0, nx_ - 1);
+    const int cx = std::clamp(static_cast<int>(x * inv_cell_width_), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>(y * inv_cell_), 0, ny_ - 1);
     return static_cast<uint32_t>(cy * nx_ + cx);
   }
@@ -24,15 +33,19 @@ class NeighbourGrid {
   // Computes each particle's cell and the stable order that sorts them by cell
   // (order[new] = old). After the caller permutes its arrays with it, the grid
   // describes the sorted particles.
-  void sort(const float* x, const float* y, size_t n, std::vector<uint32_t>& order);
+  // With a pool, the binning and the scatter run in parallel (same result).
+  void sort(const float* x, const float* y, size_t n, std::vector<uint32_t>& order,
+            ThreadPool* pool = nullptr);
 
   // Calls fn(begin, end) for the (up to) three contiguous particle ranges
-  // covering the 3x3 cells around cell.
+  // that hold every particle within h of a particle in cell: in the rows above,
+  // at and below, the columns from h to the left to h to the right.
   template <class Fn>
   void for_each_neighbour_range(uint32_t cell, Fn&& fn) const {
     const int cx = static_cast<int>(cell) % nx_;
     const int cy = static_cast<int>(cell) / nx_;
-    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+    const int x0 = std::max(cx - kColumnsPerCell, 0);
+    const int x1 = std::min(cx + kColumnsPerCell, nx_ - 1);
     for (int row = std::max(cy - 1, 0); row <= std::min(cy + 1, ny_ - 1); ++row) {
       const uint32_t begin = cell_start_[row * nx_ + x0];
       const uint32_t end = cell_start_[row * nx_ + x1 + 1];
@@ -50,12 +63,11 @@ class NeighbourGrid {
 
  private:
   int nx_ = 1, ny_ = 1;
-  float cell_size_ = 1.0f, inv_cell_ = 1.0f;
+  float cell_size_ = 1.0f, inv_cell_ = 1.0f, inv_cell_width_ = 1.0f;
   std::vector<uint32_t> cell_start_;     // cell_count + 1 offsets into the sorted particles
   std::vector<uint32_t> particle_cell_;  // cell of each sorted particle
   std::vector<uint32_t> unsorted_cell_;  // scratch: cell of each particle before sorting
-  std::vector<uint32_t> cursor_;         // scratch: next free slot of each cell
-  std::vector<uint32_t>& scratch_cursor() { return cursor_; }
+  std::vector<uint32_t> chunk_offset_;   // scratch: per chunk and cell, its count, then its slot
 };
 
 }  // namespace ooze::detail

@@ -1,5 +1,7 @@
 #include "particles.hpp"
 
+#include "ooze/thread_pool.hpp"
+
 namespace ooze::detail {
 
 void Particles::resize(size_t n) {
@@ -65,24 +67,31 @@ void Particles::compact(const std::vector<uint8_t>& keep) {
 
 template <class T>
 static void permute_array(std::vector<T>& a, std::vector<T>& scratch,
-                          const std::vector<uint32_t>& order) {
+                          const std::vector<uint32_t>& order, ThreadPool* pool) {
   scratch.resize(a.size());
-  for (size_t i = 0; i < order.size(); ++i)
-    scratch[i] = a[order[i]];
+  // A gather: every output element is written once, so chunks are independent.
+  auto gather = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      scratch[i] = a[order[i]];
+  };
+  if (pool)
+    pool->parallel_for(0, order.size(), 16384, gather);
+  else
+    gather(0, order.size());
   a.swap(scratch);
 }
 
-void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch) {
-  permute_array(x, scratch.x, order);
-  permute_array(y, scratch.y, order);
-  permute_array(vx, scratch.vx, order);
-  permute_array(vy, scratch.vy, order);
-  permute_array(px, scratch.px, order);
-  permute_array(py, scratch.py, order);
-  permute_array(material, scratch.material, order);
-  permute_array(id, scratch.id, order);
-  permute_array(life, scratch.life, order);
-  permute_array(newborn, scratch.newborn, order);
+void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool) {
+  permute_array(x, scratch.x, order, pool);
+  permute_array(y, scratch.y, order, pool);
+  permute_array(vx, scratch.vx, order, pool);
+  permute_array(vy, scratch.vy, order, pool);
+  permute_array(px, scratch.px, order, pool);
+  permute_array(py, scratch.py, order, pool);
+  permute_array(material, scratch.material, order, pool);
+  permute_array(id, scratch.id, order, pool);
+  permute_array(life, scratch.life, order, pool);
+  permute_array(newborn, scratch.newborn, order, pool);
 }
 
 }  // namespace ooze::detail

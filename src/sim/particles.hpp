@@ -7,6 +7,10 @@
 #include <limits>
 #include <vector>
 
+namespace ooze {
+class ThreadPool;
+}
+
 namespace ooze::detail {
 using std::size_t;
 
@@ -28,7 +32,8 @@ struct Particles {
   // Keeps the particles whose keep[i] != 0, in order.
   void compact(const std::vector<uint8_t>& keep);
   // Reorders every array: new[i] = old[order[i]], using scratch storage.
-  void permute(const std::vector<uint32_t>& order, Particles& scratch);
+  // With a pool (may be null), in parallel.
+  void permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool);
 };
 
 // Springs in compressed rows: particle i's springs are partner ids and rest

@@ -38,9 +38,11 @@ inline vint splat_int(int32_t k) {
   return vint{k, k, k, k, k, k, k, k};
 }
 
-// {first, first + 1, ..., first + 7}
+// {first, first + 1, ..., first + 7}: a broadcast and one add (built lane by
+// lane, the compiler inserts each element, which cost a third of a pass).
 inline vint lane_index(int32_t first) {
-  return vint{first, first + 1, first + 2, first + 3, first + 4, first + 5, first + 6, first + 7};
+  constexpr vint kIota = {0, 1, 2, 3, 4, 5, 6, 7};
+  return splat_int(first) + kIota;
 }
 
 inline vfloat sqrt(vfloat v) {

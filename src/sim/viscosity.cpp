@@ -106,12 +106,17 @@ void viscosity_impulses(WorldState& s, float dt) {
   const float* pmass = s.pad_mass.data();
   const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);
-  const vfloat tiny = simd::splat(1e-12f);
+  const vfloat tiny = simd::splat(1e-12f), half = simd::splat(0.5f);
   // The pair's sigma and beta for eight candidates.
+  // One material: the same sigma and beta for every pair, loaded once (in the
+  // loop, the compiler cannot prove the table unchanged and reloads it).
+  const size_t m0 = n > 0 ? mat[0] : 0;
+  const vfloat sigma_one = simd::splat(n > 0 ? pair_sigma[m0 * nm + m0] : 0.0f);
+  const vfloat beta_one = simd::splat(n > 0 ? pair_beta[m0 * nm + m0] : 0.0f);
   auto pair_params = [&](size_t mi, uint32_t j, uint32_t e, vfloat* sigma, vfloat* beta) {
     if (one_material) {
-      *sigma = simd::splat(pair_sigma[mi * nm + mi]);
-      *beta = simd::splat(pair_beta[mi * nm + mi]);
+      *sigma = sigma_one;
+      *beta = beta_one;
     } else {
       *sigma = gather_pair(pair_sigma, mi, mat, j, e, nm);
       *beta = gather_pair(pair_beta, mi, mat, j, e, nm);
@@ -164,7 +169,8 @@ void viscosity_impulses(WorldState& s, float dt) {
           const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
           const vfloat r2 = dx * dx + dy * dy;
           const vfloat r = simd::max(simd::sqrt(r2), tiny);
-          const vfloat nx = dx / r, ny = dy / r;
+          const vfloat inv_r = one / r;
+          const vfloat nx = dx * inv_r, ny = dy * inv_r;
           // Alg. 5 line 5: radial velocity; the quadratic term only for approaching pairs.
           const vfloat u = (vxi - simd::load(vx + j)) * nx + (vyi - simd::load(vy + j)) * ny;
           const vfloat inward = simd::max(u, zero);
@@ -179,7 +185,8 @@ void viscosity_impulses(WorldState& s, float dt) {
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
           const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
           const vfloat mass_j = simd::load(pmass + j);
-          const vfloat share = impulse * mass_j / (mass_i + mass_j);  // line 9, mass-aware
+          // line 9, mass-aware; half each for equal masses (the paper's I/2)
+          const vfloat share = one_material ? impulse * half : impulse * mass_j / (mass_i + mass_j);
           dvxi -= share * nx;
           dvyi -= share * ny;
         }

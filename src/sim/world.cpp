@@ -220,8 +220,17 @@ size_t remove_particles_inside_body(WorldState& s, size_t k) {
 
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
-  for (size_t i = 0; i < s.n(); ++i)
-    s.index_of_id[s.p.id[i]] = static_cast<uint32_t>(i);
+  // Ids are unique, so every particle writes its own slot: chunks are independent.
+  uint32_t* index = s.index_of_id.data();
+  const uint32_t* id = s.p.id.data();
+  auto fill = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      index[id[i]] = static_cast<uint32_t>(i);
+  };
+  if (s.pool)
+    s.pool->parallel_for(0, s.n(), 16384, fill);
+  else
+    fill(0, s.n());  // while loading, before the pool exists
 }
 
 // Stage 5 of DESIGN.md, moved to the start of the substep (see the top of this file).
@@ -229,8 +238,8 @@ void sort_by_cell(WorldState& s) {
   const size_t n = s.n();
   Springs& sp = s.springs;
   extend_spring_rows(s);
-  s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order);
-  s.p.permute(s.order, s.scratch);
+  s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order, s.pool.get());
+  s.p.permute(s.order, s.scratch, s.pool.get());
   if (sp.stored() > 0) {
     Springs& next = s.springs_scratch;
     next.offset.resize(n + 1);
@@ -403,6 +412,16 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
+// The spring passes walk every particle: only when a particle can have springs
+// (the material table holds spring materials even when no particle uses one).
+bool springs_needed(const WorldState& s) {
+  if (!s.any_springs) return false;
+  if (s.springs.stored() > 0) return true;
+  for (const uint16_t m : s.p.material)
+    if (s.mc[m].springs != SpringMode::kNone) return true;
+  return false;
+}
+
 // One substep of Algorithm 1 (DESIGN.md section 2). Returns false on failure.
 bool substep(WorldState& s, float dt) {
   using namespace detail;
@@ -426,7 +445,7 @@ bool substep(WorldState& s, float dt) {
     StageTimer t(s, Stage::kPredict);
     predict_positions(s, dt);
   }
-  if (s.any_springs) {
+  if (springs_needed(s)) {
     StageTimer t(s, Stage::kSprings);
     adjust_springs(s, dt);
     apply_spring_displacements(s, dt);
