@@ -23,6 +23,7 @@ for workload in sorted({r["workload"] for r in runs}):
         ax.plot([r["particles"] for r in rs], [r["particle_substeps_per_second"] / 1e6 for r in rs],
                 marker="o", label=f"{workload}, {threads} thread{'s' if threads > 1 else ''}")
 ax.set_xscale("log")
+ax.set_ylim(bottom=0)
 ax.set_xlabel("particles")
 ax.set_ylabel("million particle-substeps per second")
 ax.grid(True, which="both", alpha=0.3)

@@ -298,6 +298,41 @@ TEST_F(Cli, BadUsageExits2) {
   EXPECT_EQ(ooze("run dam_break --report /nonexistent/dir/r.json").code, 2);
 }
 
+TEST_F(Cli, BenchWritesEveryFieldForEachRun) {
+  const Result r = ooze(
+      "bench --workload bodies --particles 2000 --threads 1,2 --repeat 2 "
+      "--min-substeps 5 --warmup-steps 1 --json " +
+      path("b.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rest neighbours"), std::string::npos) << r.output;
+  const auto j = read_json(path("b.json"));
+  ASSERT_EQ(j["runs"].size(), 2u);
+  for (const auto& run : j["runs"]) {
+    for (const char* key : {"workload", "particles", "threads", "substeps", "ms_per_substep",
+                            "particle_substeps_per_second", "neighbors_per_particle", "stages",
+                            "peak_rss_bytes", "nan_count", "density_error_mean", "failed"})
+      EXPECT_TRUE(run.contains(key)) << key;
+    EXPECT_EQ(run["workload"], "bodies");
+    EXPECT_LE(run["particles"].get<int>(), 2000);  // the boxes displace a few
+    EXPECT_FALSE(run["failed"].get<bool>()) << run["failure"];
+    EXPECT_GT(run["particle_substeps_per_second"].get<double>(), 0);
+    EXPECT_EQ(run["ms_per_substep"]["samples"].size(), 2u);
+    EXPECT_GT(run["neighbors_per_particle"].get<double>(), 20);
+    for (const char* stage : {"grid", "viscosity", "springs", "relaxation", "bodies", "other"})
+      EXPECT_TRUE(run["stages"].contains(stage)) << stage;
+    EXPECT_GT(run["stages"]["bodies"].get<double>(), 0);  // 100 boxes
+  }
+  EXPECT_EQ(j["runs"][0]["threads"], 1);
+  EXPECT_EQ(j["runs"][1]["threads"], 2);
+}
+
+TEST_F(Cli, BenchRefusesBadFlags) {
+  EXPECT_EQ(ooze("bench --workload lava --particles 2000").code, 2);
+  EXPECT_EQ(ooze("bench --particles 10").code, 2);
+  EXPECT_EQ(ooze("bench --particles 2000 --threads 0").code, 2);
+  EXPECT_EQ(ooze("bench --particles 2000 --repeat 0").code, 2);
+}
+
 TEST_F(Cli, ScenesListsEveryBuiltinScene) {
   const Result r = ooze("scenes");
   EXPECT_EQ(r.code, 0);
