@@ -6,10 +6,12 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "app/xvfb_context.hpp"
 #include "cli/commands.hpp"
 #include "cli/run_outputs.hpp"
 #include "cli/scene_loading.hpp"
@@ -108,11 +110,26 @@ int render(const RenderOptions& o) {
   if (!loaded) return kExitBadInput;
   World& world = loaded->world;
 
-  std::string error;
-  std::unique_ptr<render::HeadlessContext> context = render::HeadlessContext::create(&error);
+  // EGL first (no display at all); where it is missing, an Xvfb of our own.
+  // OOZE_RENDER_NO_EGL=1 skips EGL, so that the fallback can be tested.
+  std::string error, fallback_error;
+  std::unique_ptr<render::HeadlessContext> context;
+  std::unique_ptr<app::XvfbContext> xvfb;
+  const char* no_egl = std::getenv("OOZE_RENDER_NO_EGL");
+  if (!no_egl || std::string(no_egl) != "1")
+    context = render::HeadlessContext::create(&error);
+  else
+    error = "skipped (OOZE_RENDER_NO_EGL=1)";
   if (!context) {
-    std::cerr << cmd << ": cannot create an off-screen OpenGL 3.3 context: " << error << "\n";
-    return kExitRunFailed;
+    xvfb = app::XvfbContext::create(&fallback_error);
+    if (!xvfb) {
+      std::cerr << cmd << ": cannot create an off-screen OpenGL 3.3 context: EGL: " << error
+                << "; Xvfb: " << fallback_error << "\n";
+      return kExitRunFailed;
+    }
+    if (!o.quiet)
+      std::fprintf(stderr, "%s: EGL: %s; rendering on our own Xvfb %s\n", cmd, error.c_str(),
+                   xvfb->display().c_str());
   }
   try {
     render::Renderer renderer;

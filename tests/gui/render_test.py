@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import png  # noqa: E402  (needs the sys.path line above)
@@ -150,6 +151,35 @@ def check_frames(ooze, tmp):
     return images
 
 
+def check_xvfb_fallback(ooze, tmp, surface):
+    """e. Without EGL (forced by OOZE_RENDER_NO_EGL=1) the command starts its own
+    Xvfb: the same frames as with EGL (both are Mesa's llvmpipe), and no Xvfb
+    left behind."""
+    if shutil.which("Xvfb") is None:
+        log("e. skipped: Xvfb is not installed")
+        return
+    before = set(os.listdir("/tmp/.X11-unix")) if os.path.isdir("/tmp/.X11-unix") else set()
+    out_dir = os.path.join(tmp, "xvfb")
+    env = headless_env()
+    env["OOZE_RENDER_NO_EGL"] = "1"
+    r = subprocess.run([ooze, "render", "dam_break", "--seconds", "0.5", "--fps", "10",
+                        "--size", "640x360", "--frames", out_dir],
+                       cwd=tmp, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       timeout=RENDER_TIMEOUT)
+    out = r.stdout.decode("utf-8", "replace")
+    if not check("e.xvfb_fallback_exit_0", r.returncode == 0 and "Xvfb" in out,
+                 "exit %r: %s" % (r.returncode, tail(out))):
+        return
+    images = read_frames(out_dir, 5, "e.")
+    if images and surface:
+        changed = png.fraction_differing(images[-1], surface[-1])
+        check("e.xvfb_frames_match_egl", changed < 0.02,
+              "%.2f%% of pixels differ from the EGL frame" % (100 * changed))
+    time.sleep(0.5)
+    after = set(os.listdir("/tmp/.X11-unix")) if os.path.isdir("/tmp/.X11-unix") else set()
+    check("e.xvfb_stopped", after <= before, "sockets left behind: %r" % sorted(after - before))
+
+
 def check_density_view(ooze, tmp, surface):
     """c. --view density draws something else than the surface for the same times."""
     rc, out, out_dir = render_frames(ooze, tmp, "density", view="density")
@@ -224,6 +254,7 @@ def main():
         check_view_needs_display(ooze, tmp)
         surface = check_frames(ooze, tmp)
         check_density_view(ooze, tmp, surface)
+        check_xvfb_fallback(ooze, tmp, surface)
         check_all_views_accepted(ooze, tmp)
         check_video(ooze, tmp)
     except Exception as e:  # a crash of the driver is a failure, not a pass
