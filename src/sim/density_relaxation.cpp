@@ -34,14 +34,6 @@ constexpr size_t kGrain = 1024;
 using simd::vfloat;
 using simd::vint;
 
-// Copies v into a buffer with kLanes more elements after it (set to pad), so
-// that eight-wide loads at the end of a candidate range stay in bounds.
-void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
-  out.resize(v.size() + simd::kLanes);
-  std::copy(v.begin(), v.end(), out.begin());
-  std::fill(out.begin() + v.size(), out.end(), pad);
-}
-
 }  // namespace
 
 void relaxation_displacements(WorldState& s, float dt) {
@@ -50,8 +42,8 @@ void relaxation_displacements(WorldState& s, float dt) {
   const float dt2 = dt * dt;
   const size_t nm = s.nmat();
   // Far-away padding: a padded lane is never within h of anything.
-  padded_copy(s.p.x, s.pad_x, 1e30f);
-  padded_copy(s.p.y, s.pad_y, 1e30f);
+  simd::padded_copy(s.p.x, s.pad_x, 1e30f);
+  simd::padded_copy(s.p.y, s.pad_y, 1e30f);
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
   const uint16_t* mat = s.p.material.data();

@@ -10,9 +10,11 @@
 // the vectors to SSE or scalar code.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -77,6 +79,14 @@ inline bool any(vint mask) {
   for (int k = 0; k < kLanes; ++k)
     if (mask[k]) return true;
   return false;
+}
+
+// Copies v into out with kLanes more elements after it, set to pad, so that
+// eight-wide loads at the end of a candidate range stay in bounds.
+inline void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
+  out.resize(v.size() + kLanes);
+  std::copy(v.begin(), v.end(), out.begin());
+  std::fill(out.begin() + v.size(), out.end(), pad);
 }
 
 }  // namespace ooze::detail::simd

@@ -40,12 +40,6 @@ constexpr float kCompressionBound = 4.0f;
 using simd::vfloat;
 using simd::vint;
 
-void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
-  out.resize(v.size() + simd::kLanes);
-  std::copy(v.begin(), v.end(), out.begin());
-  std::fill(out.begin() + v.size(), out.end(), pad);
-}
-
 // The lanes' per-pair values of a materials x materials table.
 vfloat gather_pair(const float* table, size_t row, const uint16_t* mat, uint32_t j, uint32_t end,
                    size_t nm) {
@@ -60,10 +54,10 @@ void viscosity_impulses(WorldState& s, float dt) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const size_t nm = s.nmat();
-  padded_copy(s.p.x, s.pad_x, 1e30f);  // far away: a padded lane is never within h
-  padded_copy(s.p.y, s.pad_y, 1e30f);
-  padded_copy(s.p.vx, s.pad_vx, 0.0f);
-  padded_copy(s.p.vy, s.pad_vy, 0.0f);
+  simd::padded_copy(s.p.x, s.pad_x, 1e30f);  // far away: a padded lane is never within h
+  simd::padded_copy(s.p.y, s.pad_y, 1e30f);
+  simd::padded_copy(s.p.vx, s.pad_vx, 0.0f);
+  simd::padded_copy(s.p.vy, s.pad_vy, 0.0f);
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
   const float* vx = s.pad_vx.data();
