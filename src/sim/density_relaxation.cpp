@@ -36,6 +36,19 @@ using simd::vint;
 
 }  // namespace
 
+bool fill_padded_masses(WorldState& s) {
+  const size_t n = s.n();
+  const uint16_t* mat = s.p.material.data();
+  bool one_material = true;
+  for (size_t i = 1; i < n && one_material; ++i)
+    one_material = mat[i] == mat[0];
+  s.pad_mass.resize(n + simd::kLanes);
+  for (size_t i = 0; i < n; ++i)
+    s.pad_mass[i] = s.mc[mat[i]].mass;
+  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  return one_material;
+}
+
 void relaxation_displacements(WorldState& s, float dt) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
@@ -64,14 +77,7 @@ void relaxation_displacements(WorldState& s, float dt) {
   for (size_t m = 0; m < nm; ++m)
     mass[m] = s.mc[m].mass;
   const float* attraction = s.pair_attraction.data();
-  bool one_material = true;
-  for (size_t i = 1; i < n && one_material; ++i)
-    one_material = mat[i] == mat[0];
-  // Per-particle mass, padded, for the lanes' gathers.
-  s.pad_mass.resize(n + simd::kLanes);
-  for (size_t i = 0; i < n; ++i)
-    s.pad_mass[i] = mass[mat[i]];
-  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  const bool one_material = fill_padded_masses(s);
   const float* pmass = s.pad_mass.data();
 
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);

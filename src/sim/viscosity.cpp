@@ -90,13 +90,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   const bool may_overshoot =
       dt * (sigma_max + beta_max * 2.0f * std::sqrt(v2)) * kernel_sum >= 1.0f;
 
-  bool one_material = true;
-  for (size_t i = 1; i < n && one_material; ++i)
-    one_material = mat[i] == mat[0];
-  s.pad_mass.resize(n + simd::kLanes);
-  for (size_t i = 0; i < n; ++i)
-    s.pad_mass[i] = mass[mat[i]];
-  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  const bool one_material = fill_padded_masses(s);
   const float* pmass = s.pad_mass.data();
   const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);

@@ -218,7 +218,10 @@ void apply_spring_displacements(WorldState& s, float dt);    // springs.cpp
 void relax_density(WorldState& s, float dt);                 // density_relaxation.cpp
 // The displacements of relax_density (disp_x, disp_y, boundary pushes), not applied;
 // and the plain scalar version the tests compare them with.
-void relaxation_displacements(WorldState& s, float dt);            // density_relaxation.cpp
+void relaxation_displacements(WorldState& s, float dt);  // density_relaxation.cpp
+// pad_mass = each particle's mass, padded for eight-wide loads; true when every
+// particle is of one material (the pair loops then skip the per-pair lookups).
+bool fill_padded_masses(WorldState& s);                            // density_relaxation.cpp
 void relaxation_displacements_reference(WorldState& s, float dt);  // *_reference.cpp
 void build_boundary_table(WorldState& s);                          // body_boundary.cpp
 void find_body_boundaries(WorldState& s);                          // body_boundary.cpp
