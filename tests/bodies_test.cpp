@@ -117,6 +117,10 @@ TEST(Bodies, ADenseBoxSinksToTheFloor) {
 // Archimedes: a floating box's submerged fraction is its density over the
 // water's. The boxes are dropped onto the pool and settle, most of them corner
 // down as a square log of these densities should (docs/MODEL.md section 13).
+// The water's density is what the pool holds: its particles' mass over the
+// area under the free surface that is not a body. The pool is compressed by
+// its own weight, some 6% in this soft fluid, and the displaced water weighs
+// that much more than at the rest density of 1000.
 TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
   WorldConfig c = load_scene("floating_boxes").config;
   c.threads = 2;
@@ -125,11 +129,20 @@ TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
   ASSERT_FALSE(w.failed()) << w.failure().reason;
   const float surface = free_surface(w, 0.25f);
   ASSERT_EQ(w.bodies().size(), 3u);
+  double water_area = w.settings().width * surface, water_mass = 0;
+  for (const BodyState& b : w.bodies())
+    water_area -= area_below(box_corners(b), surface);
+  for (size_t i = 0; i < w.particle_count(); ++i)
+    water_mass += w.particle_mass(w.material_index()[i]);
+  const double water_density = water_mass / water_area;
+  EXPECT_GT(water_density, 1000.0);  // compressed, not expanded
+  EXPECT_LT(water_density, 1100.0);
   for (const BodyState& b : w.bodies()) {
     const std::vector<Vec2> corners = box_corners(b);
     const double submerged =
         area_below(corners, surface) / (4.0 * b.def.half_extents.x * b.def.half_extents.y);
-    EXPECT_NEAR(submerged, b.def.density / 1000.0, 0.1) << b.def.name;
+    EXPECT_NEAR(submerged, b.def.density / water_density, 0.1)
+        << b.def.name << " in water of " << water_density << " kg/m^3";
     // Settled, bar the ripples still crossing the pool (2-3 cm/s at 8 s).
     EXPECT_LT(std::hypot(b.linear_velocity.x, b.linear_velocity.y), 0.05f) << b.def.name;
   }

@@ -3,8 +3,14 @@
 // Work is cut into chunks whose boundaries depend only on the range and the
 // grain, never on the number of threads, and each chunk writes only its own
 // outputs. So results are bit-identical for any thread count (DESIGN.md 3).
+//
+// A substep makes some thirty parallel_for calls, a few hundred microseconds
+// apart. Waking a sleeping worker through a condition variable took about
+// 14 microseconds a call, so workers spin for a while before they sleep, and
+// chunks are taken with an atomic counter instead of a lock.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -37,18 +43,23 @@ class ThreadPool {
   }
 
  private:
+  // One parallel_for call; it lives on the caller's stack until no worker holds it.
+  struct Job {
+    const std::function<void(size_t, size_t)>* fn = nullptr;
+    size_t begin = 0, end = 0, grain = 1, chunks = 0;
+    std::atomic<size_t> next{0}, done{0};
+  };
+
   void worker_loop();
-  void run_chunks();
+  static void run_chunks(Job& job);
 
   std::vector<std::thread> workers_;
-  std::mutex mutex_;
+  std::atomic<Job*> job_{nullptr};
+  std::atomic<int> active_{0};  // workers that may be holding job_
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<bool> stopping_{false};
+  std::mutex mutex_;  // for sleeping only
   std::condition_variable wake_;
-  std::condition_variable done_;
-  const std::function<void(size_t, size_t)>* job_ = nullptr;
-  size_t job_begin_ = 0, job_end_ = 0, job_grain_ = 1;
-  size_t next_chunk_ = 0, chunks_ = 0, chunks_done_ = 0;
-  uint64_t generation_ = 0;
-  bool stopping_ = false;
 };
 
 }  // namespace ooze

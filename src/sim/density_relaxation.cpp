@@ -16,13 +16,15 @@
 // material's surface tension, and between different materials their cohesion,
 // so immiscible fluids keep an interface (MODEL.md section 4).
 //
-// Both passes run eight neighbour candidates at a time (simd.hpp); the plain
+// Both passes compute each pair once, for both its particles, eight candidates
+// at a time (pair_sweep.hpp, simd.hpp); the plain
 // scalar version is density_relaxation_reference.cpp, and a test holds the two
 // to float rounding. A world of one material takes a path without the
 // per-pair table lookups.
 #include <algorithm>
 #include <cmath>
 
+#include "pair_sweep.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
@@ -42,6 +44,7 @@ bool fill_padded_masses(WorldState& s) {
   bool one_material = true;
   for (size_t i = 1; i < n && one_material; ++i)
     one_material = mat[i] == mat[0];
+  if (one_material) return true;  // the passes' one-material path needs no masses
   s.pad_mass.resize(n + simd::kLanes);
   for (size_t i = 0; i < n; ++i)
     s.pad_mass[i] = s.mc[mat[i]].mass;
@@ -61,8 +64,13 @@ void relaxation_displacements(WorldState& s, float dt) {
   const float* y = s.pad_y.data();
   const uint16_t* mat = s.p.material.data();
   const uint32_t* id = s.p.id.data();
-  s.pressure.assign(n + simd::kLanes, 0.0f);
-  s.pressure_near.assign(n + simd::kLanes, 0.0f);
+  // Padded with zeros: the displacement pass loads them eight at a time.
+  s.pressure.resize(n + simd::kLanes);
+  s.pressure_near.resize(n + simd::kLanes);
+  std::fill(s.pressure.begin() + n, s.pressure.end(), 0.0f);
+  std::fill(s.pressure_near.begin() + n, s.pressure_near.end(), 0.0f);
+  s.pair_below_x.resize(n);
+  s.pair_below_y.resize(n);
   s.disp_x.resize(n);
   s.disp_y.resize(n);
   find_body_boundaries(s);
@@ -72,6 +80,8 @@ void relaxation_displacements(WorldState& s, float dt) {
   s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
+  float* below_x = s.pair_below_x.data();
+  float* below_y = s.pair_below_y.data();
 
   std::vector<float> mass(nm);
   for (size_t m = 0; m < nm; ++m)
@@ -79,27 +89,29 @@ void relaxation_displacements(WorldState& s, float dt) {
   const float* attraction = s.pair_attraction.data();
   const bool one_material = fill_padded_masses(s);
   const float* pmass = s.pad_mass.data();
-
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
   const vfloat zero = simd::splat(0.0f);
+
+  // Pass 1: density and near-density, each pair once. Both particles of a pair
+  // get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are summed
+  // into pressure and pressure_near, which hold the densities until the
+  // pressures replace them below.
+  const PairSums<2> densities{{pressure, pressure_near}, {below_x, below_y}};
+  sweep_pairs_once<2>(s, densities, [&](uint32_t i) {
+    const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
+    return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
+      const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+      const vfloat r2 = dx * dx + dy * dy;
+      const vint on = valid & (r2 < h2v);
+      const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
+      const vfloat a2 = a * a;
+      to_i[0] = to_j[0] = a2;      // Alg. 2 line 8
+      to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
+    };
+  });
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
-      const vint self = simd::splat_int(static_cast<int32_t>(i));
-      vfloat rho = zero, rho_near = zero;
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        const vint last = simd::splat_int(static_cast<int32_t>(e));
-        for (uint32_t j = b; j < e; j += simd::kLanes) {
-          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
-          const vfloat r2 = dx * dx + dy * dy;
-          const vint lane = simd::lane_index(static_cast<int32_t>(j));
-          const vint on = (r2 < h2v) & (lane < last) & (lane != self);
-          const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
-          rho += a * a;                                                            // Alg. 2 line 8
-          rho_near += a * a * a;                                                   // Alg. 2 line 9
-        }
-      });
-      float rho_i = simd::sum(rho), rho_near_i = simd::sum(rho_near);
+      float rho_i = pressure[i] + below_x[i], rho_near_i = pressure_near[i] + below_y[i];
       if (near_bodies &&
           s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
         const BoundaryTable& t = s.boundary_table;
@@ -112,75 +124,69 @@ void relaxation_displacements(WorldState& s, float dt) {
     }
   });
 
-  float* disp_x = s.disp_x.data();
-  float* disp_y = s.disp_y.data();
+  // Pass 2: the displacements, each pair once.
   const float coincident = 1e-6f * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
   const vfloat half = simd::splat(0.5f);
-  const float uniform_attraction = n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f;
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
+  const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
+  const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {below_x, below_y}};
+  with_flag(one_material, [&](auto one_material_flag) {
+    constexpr bool kOneMaterial = decltype(one_material_flag)::value;
+    sweep_pairs_once<2>(s, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
-      const float mass_i = mass[mi];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(pressure[i]), p_near_i = simd::splat(pressure_near[i]);
-      const vfloat mass_iv = simd::splat(mass_i);
-      const vint self = simd::splat_int(static_cast<int32_t>(i));
-      vfloat sum_x = zero, sum_y = zero;
-      bool coincident_pairs = false;
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        const vint last = simd::splat_int(static_cast<int32_t>(e));
-        for (uint32_t j = b; j < e; j += simd::kLanes) {
-          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
-          const vfloat r2 = dx * dx + dy * dy;
-          const vfloat r = simd::sqrt(r2);
-          const vint lane = simd::lane_index(static_cast<int32_t>(j));
-          const vint on = (r2 < h2v) & (lane < last) & (lane != self);
-          const vfloat inv_r = one / simd::max(r, coincident_v);
-          const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
-          // Alg. 2 line 18, both particles' pressures: D_ij
-          vfloat d = dt2v * ((p_i + simd::load(pressure + j)) * a +
-                             (p_near_i + simd::load(pressure_near + j)) * a * a);
-          vfloat attract, mass_j = simd::load(pmass + j);
-          if (one_material) {
-            attract = simd::splat(uniform_attraction);
-          } else {
-            for (int k = 0; k < simd::kLanes; ++k)
-              attract[k] =
-                  (lane[k] < static_cast<int32_t>(e)) ? attraction[mi * nm + mat[j + k]] : 1.0f;
-          }
-          d = simd::select(d < zero, d * attract, d);
-          // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
-          const vfloat share = one_material ? d * half : d * mass_j / (mass_iv + mass_j);
-          sum_x -= share * dx * inv_r;
-          sum_y -= share * dy * inv_r;
-          coincident_pairs = coincident_pairs || simd::any(on & (r < coincident_v));
+      const vfloat mass_i = simd::splat(mass[mi]);
+      return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
+        const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+        const vfloat r2 = dx * dx + dy * dy;
+        const vfloat r = simd::sqrt(r2);
+        const vint on = valid & (r2 < h2v);
+        const vfloat inv_r = one / simd::max(r, coincident_v);
+        const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
+        // Alg. 2 line 18, both particles' pressures: D_ij
+        vfloat d = dt2v * ((p_i + simd::load(pressure + j)) * a +
+                           (p_near_i + simd::load(pressure_near + j)) * a * a);
+        vfloat attract = uniform_attraction;
+        if constexpr (!kOneMaterial) {
+          for (int k = 0; k < simd::kLanes; ++k)
+            attract[k] = valid[k] ? attraction[mi * nm + mat[j + k]] : 1.0f;
         }
-      });
-      float dx_sum = simd::sum(sum_x), dy_sum = simd::sum(sum_y);
-      if (coincident_pairs) {
-        // Rare: particles on top of each other get a fixed pair direction.
-        auto share = [&](uint32_t j, float a) {
-          const size_t mj = mat[j];
-          float d = dt2 * ((pressure[i] + pressure[j]) * a +
-                           (pressure_near[i] + pressure_near[j]) * a * a);
-          d = d < 0 ? d * attraction[mi * nm + mj] : d;
-          return d * mass[mj] / (mass_i + mass[mj]);
-        };
-        for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-          for (uint32_t j = b; j < e; ++j) {
-            const float dx = x[j] - x[i], dy = y[j] - y[i], r = std::sqrt(dx * dx + dy * dy);
-            if (r >= coincident || j == i) continue;
-            const Vec2 u = coincident_direction(id[i], id[j]);
-            const float d = share(j, 1.0f - r * inv_h);
-            dx_sum -= d * u.x - d * dx / coincident;  // replaces the main loop's term
-            dy_sum -= d * u.y - d * dy / coincident;
+        d = simd::select(d < zero, d * attract, d);
+        // The unit vector from i to j; particles on top of each other (rare)
+        // get a fixed direction for the pair instead.
+        vfloat ux = dx * inv_r, uy = dy * inv_r;
+        if (simd::any(on & (r < coincident_v))) {
+          for (int k = 0; k < simd::kLanes; ++k) {
+            if (!on[k] || r[k] >= coincident) continue;
+            const Vec2 u = coincident_direction(id[i], id[j + k]);
+            ux[k] = u.x;
+            uy[k] = u.y;
           }
-        });
-      }
+        }
+        // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
+        vfloat share_i = d * half, share_j = share_i;
+        if constexpr (!kOneMaterial) {
+          const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
+          share_i = d * mass_j * inv_total;
+          share_j = d * mass_i * inv_total;
+        }
+        to_i[0] = -share_i * ux;
+        to_i[1] = -share_i * uy;
+        to_j[0] = share_j * ux;
+        to_j[1] = share_j * uy;
+      };
+    });
+  });
+  float* disp_x = s.disp_x.data();
+  float* disp_y = s.disp_y.data();
+  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      float dx_sum = disp_x[i] + below_x[i], dy_sum = disp_y[i] + below_y[i];
       if (near_bodies && s.boundary_body[i] >= 0) {
         const BoundaryTable& t = s.boundary_table;
         const float dist = s.boundary_distance[i];
+        const size_t mi = mat[i];
         float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
                          pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
         d = d < 0 ? d * attraction[mi * nm + mi] : d;

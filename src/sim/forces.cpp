@@ -38,10 +38,12 @@ void apply_forces(WorldState& s, float dt) {
 
 void predict_positions(WorldState& s, float dt) {
   Particles& p = s.p;
-  s.corr_x.assign(s.n(), 0.0f);
-  s.corr_y.assign(s.n(), 0.0f);
+  s.corr_x.resize(s.n());
+  s.corr_y.resize(s.n());
   s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
+      s.corr_x[i] = 0.0f;  // cleared here, in parallel, rather than by a serial assign
+      s.corr_y[i] = 0.0f;
       // x_prev = x; x += dt v
       p.px[i] = p.x[i];
       p.py[i] = p.y[i];

@@ -28,7 +28,7 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
   const size_t chunks = std::max<size_t>(1, ThreadPool::chunk_count(0, n, grain));
   const size_t cells = cell_count();
   unsorted_cell_.resize(n);
-  chunk_offset_.assign(chunks * cells, 0u);
+  chunk_offset_.resize(chunks * cells);
   auto each_chunk = [&](auto&& body) {
     if (pool && chunks > 1)
       pool->parallel_for(0, n, grain, [&](size_t b, size_t e) { body(b / grain, b, e); });
@@ -38,23 +38,53 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
   };
   each_chunk([&](size_t c, size_t b, size_t e) {
     uint32_t* count = chunk_offset_.data() + c * cells;
+    std::fill(count, count + cells, 0u);  // each chunk clears its own counts, in parallel
     for (size_t i = b; i < e; ++i) {
       const uint32_t cell = cell_of(x[i], y[i]);
       unsorted_cell_[i] = cell;
       ++count[cell];
     }
   });
-  uint32_t running = 0;
-  for (size_t cell = 0; cell < cells; ++cell) {
-    cell_start_[cell] = running;
+  // The exclusive prefix sum over (cell, chunk), in parallel over blocks of
+  // cells: each block's total, a short serial scan of the totals, then each
+  // block's offsets. Integer sums, so the same for any split.
+  const size_t block = std::max<size_t>(4096, (cells + 63) / 64);
+  const size_t blocks = (cells + block - 1) / block;
+  block_total_.assign(blocks + 1, 0u);
+  auto each_block = [&](auto&& body) {
+    auto run = [&](size_t b, size_t e) {
+      for (size_t k = b; k < e; ++k)
+        body(k, k * block, std::min(cells, (k + 1) * block));
+    };
+    if (pool && blocks > 1)
+      pool->parallel_for(0, blocks, 1, run);
+    else
+      run(0, blocks);
+  };
+  each_block([&](size_t k, size_t cb, size_t ce) {
+    uint32_t total = 0;
     for (size_t c = 0; c < chunks; ++c) {
-      uint32_t& slot = chunk_offset_[c * cells + cell];
-      const uint32_t count = slot;
-      slot = running;  // now the chunk's first slot in this cell
-      running += count;
+      const uint32_t* count = chunk_offset_.data() + c * cells;
+      for (size_t cell = cb; cell < ce; ++cell)
+        total += count[cell];
     }
-  }
-  cell_start_[cells] = running;
+    block_total_[k + 1] = total;
+  });
+  for (size_t k = 0; k < blocks; ++k)
+    block_total_[k + 1] += block_total_[k];
+  each_block([&](size_t k, size_t cb, size_t ce) {
+    uint32_t running = block_total_[k];
+    for (size_t cell = cb; cell < ce; ++cell) {
+      cell_start_[cell] = running;
+      for (size_t c = 0; c < chunks; ++c) {
+        uint32_t& slot = chunk_offset_[c * cells + cell];
+        const uint32_t count = slot;
+        slot = running;  // now the chunk's first slot in this cell
+        running += count;
+      }
+    }
+  });
+  cell_start_[cells] = block_total_[blocks];
   order.resize(n);
   particle_cell_.resize(n);
   each_chunk([&](size_t c, size_t b, size_t e) {

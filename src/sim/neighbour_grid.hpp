@@ -53,6 +53,33 @@ class NeighbourGrid {
     }
   }
 
+  // The forward half of a cell's neighbourhood, for visiting each pair once
+  // (pair_sweep.hpp): the candidates after a particle in its own row, up to
+  // row_end, and the whole range of the row above, [up_begin, up_end). The
+  // limits are the first particle of the next row and of the row after the one
+  // above: accumulators at and past a limit belong to another row.
+  struct ForwardRanges {
+    uint32_t row_end, row_limit;
+    uint32_t up_begin, up_end, up_limit;
+  };
+  ForwardRanges forward_ranges(int cx, int cy) const {
+    const int x0 = std::max(cx - kColumnsPerCell, 0);
+    const int x1 = std::min(cx + kColumnsPerCell, nx_ - 1);
+    ForwardRanges r;
+    r.row_end = cell_start_[cy * nx_ + x1 + 1];
+    r.row_limit = row_begin(cy + 1);
+    if (cy + 1 < ny_) {
+      r.up_begin = cell_start_[(cy + 1) * nx_ + x0];
+      r.up_end = cell_start_[(cy + 1) * nx_ + x1 + 1];
+      r.up_limit = row_begin(cy + 2);
+    } else {
+      r.up_begin = r.up_end = r.up_limit = r.row_limit;
+    }
+    return r;
+  }
+  // First sorted particle of a row of cells; row_begin(ny()) is the count.
+  uint32_t row_begin(int row) const { return cell_start_[std::min(row, ny_) * nx_]; }
+
   uint32_t particle_cell(size_t sorted_index) const { return particle_cell_[sorted_index]; }
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -68,6 +95,7 @@ class NeighbourGrid {
   std::vector<uint32_t> particle_cell_;  // cell of each sorted particle
   std::vector<uint32_t> unsorted_cell_;  // scratch: cell of each particle before sorting
   std::vector<uint32_t> chunk_offset_;   // scratch: per chunk and cell, its count, then its slot
+  std::vector<uint32_t> block_total_;    // scratch: particles before each block of cells
 };
 
 }  // namespace ooze::detail

@@ -66,32 +66,47 @@ void Particles::compact(const std::vector<uint8_t>& keep) {
 }
 
 template <class T>
-static void permute_array(std::vector<T>& a, std::vector<T>& scratch,
-                          const std::vector<uint32_t>& order, ThreadPool* pool) {
-  scratch.resize(a.size());
+static void gather_into(const std::vector<T>& a, std::vector<T>& out,
+                        const std::vector<uint32_t>& order, size_t begin, size_t end) {
+  for (size_t i = begin; i < end; ++i)
+    out[i] = a[order[i]];
+}
+
+void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool) {
+  // px and py are not moved: predict_positions sets them before anything reads
+  // them, so between substeps they are dead (a fifth of the sort's traffic).
+  scratch.x.resize(size());
+  scratch.y.resize(size());
+  scratch.vx.resize(size());
+  scratch.vy.resize(size());
+  scratch.material.resize(size());
+  scratch.id.resize(size());
+  scratch.life.resize(size());
+  scratch.newborn.resize(size());
   // A gather: every output element is written once, so chunks are independent.
+  // All arrays in one parallel_for: one wait instead of one per array.
   auto gather = [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i)
-      scratch[i] = a[order[i]];
+    gather_into(x, scratch.x, order, begin, end);
+    gather_into(y, scratch.y, order, begin, end);
+    gather_into(vx, scratch.vx, order, begin, end);
+    gather_into(vy, scratch.vy, order, begin, end);
+    gather_into(material, scratch.material, order, begin, end);
+    gather_into(id, scratch.id, order, begin, end);
+    gather_into(life, scratch.life, order, begin, end);
+    gather_into(newborn, scratch.newborn, order, begin, end);
   };
   if (pool)
     pool->parallel_for(0, order.size(), 16384, gather);
   else
     gather(0, order.size());
-  a.swap(scratch);
-}
-
-void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool) {
-  permute_array(x, scratch.x, order, pool);
-  permute_array(y, scratch.y, order, pool);
-  permute_array(vx, scratch.vx, order, pool);
-  permute_array(vy, scratch.vy, order, pool);
-  permute_array(px, scratch.px, order, pool);
-  permute_array(py, scratch.py, order, pool);
-  permute_array(material, scratch.material, order, pool);
-  permute_array(id, scratch.id, order, pool);
-  permute_array(life, scratch.life, order, pool);
-  permute_array(newborn, scratch.newborn, order, pool);
+  x.swap(scratch.x);
+  y.swap(scratch.y);
+  vx.swap(scratch.vx);
+  vy.swap(scratch.vy);
+  material.swap(scratch.material);
+  id.swap(scratch.id);
+  life.swap(scratch.life);
+  newborn.swap(scratch.newborn);
 }
 
 }  // namespace ooze::detail

@@ -31,8 +31,8 @@ struct Particles {
   void push_back(float x0, float y0, float vx0, float vy0, uint16_t mat, uint32_t pid, float life0);
   // Keeps the particles whose keep[i] != 0, in order.
   void compact(const std::vector<uint8_t>& keep);
-  // Reorders every array: new[i] = old[order[i]], using scratch storage.
-  // With a pool (may be null), in parallel.
+  // Reorders every array but px and py (dead between substeps):
+  // new[i] = old[order[i]], using scratch storage. With a pool (may be null), in parallel.
   void permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool);
 };
 

@@ -32,6 +32,10 @@ inline vfloat load(const float* p) {
   return v;
 }
 
+inline void store(float* p, vfloat v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
 inline vfloat splat(float f) {
   return vfloat{f, f, f, f, f, f, f, f};
 }
@@ -70,15 +74,26 @@ inline vfloat max(vfloat a, vfloat b) {
   return a > b ? a : b;
 }
 
-// The lanes' sum, always in the same order.
+// The lanes' sum, always in the same order:
+// ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)), as three shuffles and adds
+// (lane by lane it was seven extracts and a chain of scalar adds).
 inline float sum(vfloat v) {
-  return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+  const vfloat a = v + __builtin_shuffle(v, vint{4, 5, 6, 7, 0, 1, 2, 3});
+  const vfloat b = a + __builtin_shuffle(a, vint{2, 3, 0, 1, 6, 7, 4, 5});
+  const vfloat c = b + __builtin_shuffle(b, vint{1, 0, 3, 2, 5, 4, 7, 6});
+  return c[0];
 }
 
 inline bool any(vint mask) {
+#if defined(__AVX__)
+  __m256i m;
+  std::memcpy(&m, &mask, sizeof m);
+  return !_mm256_testz_si256(m, m);  // one instruction, not a loop over the lanes
+#else
   for (int k = 0; k < kLanes; ++k)
     if (mask[k]) return true;
   return false;
+#endif
 }
 
 // Copies v into out with kLanes more elements after it, set to pad, so that

@@ -1,8 +1,30 @@
 #include "ooze/thread_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace ooze {
+
+namespace {
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// How long an idle worker spins for the next job before it sleeps: longer than
+// the gap between the parallel_for calls of a substep, short enough that an
+// idle sandbox or a paused simulation does not hold a core.
+constexpr auto kSpinTime = std::chrono::microseconds(200);
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -14,34 +36,43 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    generation_.fetch_add(1);
   }
   wake_.notify_all();
   for (auto& worker : workers_)
     worker.join();
 }
 
-// Takes chunks until none are left. Called with mutex_ held; releases it while working.
-void ThreadPool::run_chunks() {
-  while (next_chunk_ < chunks_) {
-    const size_t chunk = next_chunk_++;
-    const size_t begin = job_begin_ + chunk * job_grain_;
-    const size_t end = std::min(job_end_, begin + job_grain_);
-    const auto* job = job_;
-    mutex_.unlock();
-    (*job)(begin, end);
-    mutex_.lock();
-    if (++chunks_done_ == chunks_) done_.notify_all();
+void ThreadPool::run_chunks(Job& job) {
+  for (;;) {
+    const size_t chunk = job.next.fetch_add(1, std::memory_order_relaxed);
+    if (chunk >= job.chunks) return;
+    const size_t begin = job.begin + chunk * job.grain;
+    (*job.fn)(begin, std::min(job.end, begin + job.grain));
+    job.done.fetch_add(1, std::memory_order_release);
   }
 }
 
 void ThreadPool::worker_loop() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  uint64_t seen = generation_;
-  while (true) {
-    wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+  uint64_t seen = 0;
+  for (;;) {
+    // Wait for a new generation: spin first, then sleep.
+    const auto spin_until = std::chrono::steady_clock::now() + kSpinTime;
+    for (int spins = 0; generation_.load(std::memory_order_acquire) == seen; ++spins) {
+      if ((spins & 63) != 63 || std::chrono::steady_clock::now() < spin_until) {
+        cpu_relax();
+        continue;
+      }
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return generation_.load() != seen; });
+    }
+    seen = generation_.load(std::memory_order_acquire);
     if (stopping_) return;
-    seen = generation_;
-    run_chunks();
+    // Announce first, then look: parallel_for clears job_ and then waits for
+    // active_ to drop to zero, so a job is never freed while a worker holds it.
+    active_.fetch_add(1);
+    if (Job* job = job_.load()) run_chunks(*job);
+    active_.fetch_sub(1);
   }
 }
 
@@ -55,19 +86,29 @@ void ThreadPool::parallel_for(size_t begin, size_t end, size_t grain,
       fn(begin + c * grain, std::min(end, begin + (c + 1) * grain));
     return;
   }
-  std::unique_lock<std::mutex> lock(mutex_);
-  job_ = &fn;
-  job_begin_ = begin;
-  job_end_ = end;
-  job_grain_ = grain;
-  next_chunk_ = 0;
-  chunks_ = chunks;
-  chunks_done_ = 0;
-  ++generation_;
+  Job job;
+  job.fn = &fn;
+  job.begin = begin;
+  job.end = end;
+  job.grain = grain;
+  job.chunks = chunks;
+  job_.store(&job);
+  {
+    // Under the lock, so that a worker between its check and its sleep does not miss it.
+    std::lock_guard<std::mutex> lock(mutex_);
+    generation_.fetch_add(1, std::memory_order_release);
+  }
   wake_.notify_all();
-  run_chunks();
-  done_.wait(lock, [&] { return chunks_done_ == chunks_; });
-  job_ = nullptr;
+  run_chunks(job);
+  for (int spins = 0; job.done.load(std::memory_order_acquire) < chunks; ++spins) {
+    if (spins < 4096)
+      cpu_relax();
+    else
+      std::this_thread::yield();
+  }
+  job_.store(nullptr);
+  while (active_.load() != 0)
+    cpu_relax();
 }
 
 }  // namespace ooze

@@ -11,9 +11,9 @@
 // proportion to mass, v_i -= I m_j / (m_i + m_j), v_j += I m_i / (m_i + m_j),
 // so momentum is conserved (MODEL.md section 4).
 //
-// Every particle gathers the impulses of all its pairs from the velocities at
-// the start of the pass (Jacobi), which is order-independent and so
-// deterministic for any thread count. Jacobi can overshoot when the damping of
+// Every pair's impulse is computed from the velocities at the start of the
+// pass (Jacobi), once for both its particles, and summed in an order that does
+// not depend on the thread count (pair_sweep.hpp). Jacobi can overshoot when the damping of
 // a particle's pairs adds up past one (very viscous materials); a first pass
 // sums each particle's damping factor F_i = sum_j dt (1 - q)(sigma + beta u)
 // m_j / (m_i + m_j), and each pair's impulse is scaled by 1 / max(1, F_i, F_j).
@@ -22,12 +22,14 @@
 // a locally rigid motion rather than an explosion. The first pass is skipped
 // when a bound shows every F_i < 1 (thin fluids such as water).
 //
-// Both passes run eight neighbour candidates at a time (simd.hpp); the plain
+// Both passes compute each pair once, for both its particles, eight candidates
+// at a time (pair_sweep.hpp, simd.hpp); the plain
 // scalar version is viscosity_reference.cpp, and a test holds the two to float
 // rounding.
 #include <algorithm>
 #include <cmath>
 
+#include "pair_sweep.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
@@ -40,12 +42,12 @@ constexpr float kCompressionBound = 4.0f;
 using simd::vfloat;
 using simd::vint;
 
-// The lanes' per-pair values of a materials x materials table.
-vfloat gather_pair(const float* table, size_t row, const uint16_t* mat, uint32_t j, uint32_t end,
+// The lanes' per-pair values of a materials x materials table (0 off the valid lanes).
+vfloat gather_pair(const float* table, size_t row, const uint16_t* mat, uint32_t j, vint valid,
                    size_t nm) {
   vfloat v = simd::splat(0.0f);
   for (int k = 0; k < simd::kLanes; ++k)
-    v[k] = j + k < end ? table[row * nm + mat[j + k]] : 0.0f;
+    v[k] = valid[k] ? table[row * nm + mat[j + k]] : 0.0f;
   return v;
 }
 }  // namespace
@@ -68,7 +70,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   std::vector<float> mass(nm);
   for (size_t m = 0; m < nm; ++m)
     mass[m] = s.mc[m].mass;
-  s.damping.assign(n + simd::kLanes, 0.0f);
+
   s.dvx.resize(n);
   s.dvy.resize(n);
   float* damping = s.damping.data();
@@ -101,59 +103,73 @@ void viscosity_impulses(WorldState& s, float dt) {
   const size_t m0 = n > 0 ? mat[0] : 0;
   const vfloat sigma_one = simd::splat(n > 0 ? pair_sigma[m0 * nm + m0] : 0.0f);
   const vfloat beta_one = simd::splat(n > 0 ? pair_beta[m0 * nm + m0] : 0.0f);
-  auto pair_params = [&](size_t mi, uint32_t j, uint32_t e, vfloat* sigma, vfloat* beta) {
-    if (one_material) {
+  auto pair_params = [=](auto one_material_flag, size_t mi, uint32_t j, vint valid, vfloat* sigma,
+                         vfloat* beta) {
+    if constexpr (decltype(one_material_flag)::value) {
       *sigma = sigma_one;
       *beta = beta_one;
     } else {
-      *sigma = gather_pair(pair_sigma, mi, mat, j, e, nm);
-      *beta = gather_pair(pair_beta, mi, mat, j, e, nm);
+      *sigma = gather_pair(pair_sigma, mi, mat, j, valid, nm);
+      *beta = gather_pair(pair_beta, mi, mat, j, valid, nm);
     }
   };
 
-  // Pass 1: the damping factor F_i of each particle.
+  s.pair_below_x.resize(n);
+  s.pair_below_y.resize(n);
+  float* below_x = s.pair_below_x.data();
+  float* below_y = s.pair_below_y.data();
+
+  // Pass 1: the damping factor F_i of each particle, each pair once: the two
+  // particles of a pair get dt (1 - q)(sigma + beta u) times the other's mass share.
   if (may_overshoot) {
-    s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) {
+    s.damping.assign(n + simd::kLanes, 0.0f);  // padded: pass 2 loads it eight at a time
+    damping = s.damping.data();
+    const PairSums<1> factors{{damping}, {below_x}};
+    with_flag(one_material, [&](auto one_material_flag) {
+      sweep_pairs_once<1>(s, factors, [&](uint32_t i) {
         const size_t mi = mat[i];
         const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
                      vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
-        const vint self = simd::splat_int(static_cast<int32_t>(i));
-        vfloat f = zero;
-        for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-          const vint last = simd::splat_int(static_cast<int32_t>(e));
-          for (uint32_t j = b; j < e; j += simd::kLanes) {
-            const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
-            const vfloat r2 = dx * dx + dy * dy, r = simd::sqrt(r2);
-            const vint lane = simd::lane_index(static_cast<int32_t>(j));
-            const vint on = (r2 < h2v) & (lane < last) & (lane != self);
-            const vfloat a = simd::max(zero, one - r * inv_hv);  // 0 beyond h
-            const vfloat u = ((vxi - simd::load(vx + j)) * dx + (vyi - simd::load(vy + j)) * dy) /
-                             simd::max(r, tiny);
-            const vfloat inward = simd::max(u, zero);
-            vfloat sigma, beta;
-            pair_params(mi, j, e, &sigma, &beta);
-            const vfloat mass_j = simd::load(pmass + j);
-            f += simd::select(on, dtv * a * (sigma + beta * inward) * mass_j / (mass_i + mass_j),
-                              zero);
+        return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
+          const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+          const vfloat r2 = dx * dx + dy * dy, r = simd::sqrt(r2);
+          const vint on = valid & (r2 < h2v);
+          const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 0 beyond h
+          const vfloat u = ((vxi - simd::load(vx + j)) * dx + (vyi - simd::load(vy + j)) * dy) /
+                           simd::max(r, tiny);
+          const vfloat inward = simd::max(u, zero);
+          vfloat sigma, beta;
+          pair_params(one_material_flag, mi, j, valid, &sigma, &beta);
+          const vfloat f = dtv * a * (sigma + beta * inward);
+          if constexpr (decltype(one_material_flag)::value) {
+            to_i[0] = to_j[0] = f * half;
+          } else {
+            const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
+            to_i[0] = f * mass_j * inv_total;
+            to_j[0] = f * mass_i * inv_total;
           }
-        });
-        damping[i] = simd::sum(f);
-      }
+        };
+      });
+    });
+    s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i)
+        damping[i] += below_x[i];
     });
   }
 
-  // Pass 2: gather the (scaled) impulses.
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      const size_t mi = mat[i];
-      const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
-                   vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
-      const vfloat damping_i = simd::splat(may_overshoot ? damping[i] : 0.0f);
-      vfloat dvxi = zero, dvyi = zero;
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
-        const vint last = simd::splat_int(static_cast<int32_t>(e));
-        for (uint32_t j = b; j < e; j += simd::kLanes) {
+  // Pass 2: the (scaled) impulses, each pair once: -I m_j / (m_i + m_j) to i and
+  // +I m_i / (m_i + m_j) to j along the unit vector from i to j.
+  const PairSums<2> impulses{{s.dvx.data(), s.dvy.data()}, {below_x, below_y}};
+  with_flag(one_material, [&](auto one_material_flag) {
+    with_flag(may_overshoot, [&](auto may_overshoot_flag) {
+      constexpr bool kOneMaterial = decltype(one_material_flag)::value;
+      constexpr bool kMayOvershoot = decltype(may_overshoot_flag)::value;
+      sweep_pairs_once<2>(s, impulses, [&](uint32_t i) {
+        const size_t mi = mat[i];
+        const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
+                     vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
+        const vfloat damping_i = simd::splat(may_overshoot ? damping[i] : 0.0f);
+        return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
           const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
           const vfloat r2 = dx * dx + dy * dy;
           const vfloat r = simd::max(simd::sqrt(r2), tiny);
@@ -162,25 +178,34 @@ void viscosity_impulses(WorldState& s, float dt) {
           // Alg. 5 line 5: radial velocity; the quadratic term only for approaching pairs.
           const vfloat u = (vxi - simd::load(vx + j)) * nx + (vyi - simd::load(vy + j)) * ny;
           const vfloat inward = simd::max(u, zero);
-          const vint lane = simd::lane_index(static_cast<int32_t>(j));
-          const vint on = (r2 < h2v) & (lane < last);  // j == i has dx = dy = 0: adds nothing
+          const vint on = valid & (r2 < h2v);
           const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
           vfloat sigma, beta;
-          pair_params(mi, j, e, &sigma, &beta);
-          const vfloat scale =
-              may_overshoot ? one / simd::max(one, simd::max(damping_i, simd::load(damping + j)))
-                            : one;
+          pair_params(one_material_flag, mi, j, valid, &sigma, &beta);
+          vfloat scale = one;
+          if constexpr (kMayOvershoot)
+            scale = one / simd::max(one, simd::max(damping_i, simd::load(damping + j)));
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
           const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
-          const vfloat mass_j = simd::load(pmass + j);
           // line 9, mass-aware; half each for equal masses (the paper's I/2)
-          const vfloat share = one_material ? impulse * half : impulse * mass_j / (mass_i + mass_j);
-          dvxi -= share * nx;
-          dvyi -= share * ny;
-        }
+          vfloat share_i = impulse * half, share_j = share_i;
+          if constexpr (!kOneMaterial) {
+            const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
+            share_i = impulse * mass_j * inv_total;
+            share_j = impulse * mass_i * inv_total;
+          }
+          to_i[0] = -share_i * nx;
+          to_i[1] = -share_i * ny;
+          to_j[0] = share_j * nx;
+          to_j[1] = share_j * ny;
+        };
       });
-      s.dvx[i] = simd::sum(dvxi);
-      s.dvy[i] = simd::sum(dvyi);
+    });
+  });
+  s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      s.dvx[i] += below_x[i];
+      s.dvy[i] += below_y[i];
     }
   });
 }

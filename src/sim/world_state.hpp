@@ -122,6 +122,8 @@ struct WorldState {
   Particles scratch;
   Springs springs_scratch;
   std::vector<float> pressure, pressure_near, dvx, dvy, damping;
+  // The pair sweeps' sums from the row below (pair_sweep.hpp), for any pass.
+  std::vector<float> pair_below_x, pair_below_y;
   // Displacement of the current pass, and the sum of all position corrections
   // since the prediction (see apply_displacements).
   std::vector<float> disp_x, disp_y, corr_x, corr_y;

@@ -1,0 +1,137 @@
+// Visiting every pair of neighbours once (Newton's third law), eight
+// candidates at a time, with results that do not depend on the thread count.
+//
+// The pair passes of Clavet et al. 2005 (Alg. 2 density and displacement,
+// Alg. 5 viscosity) are sums of pair terms whose two halves are equal, or
+// equal and opposite. A gather loop computes every pair twice, once from each
+// end; here each pair is computed by its lower-index particle only, which
+// adds its half to its own sum and scatters the other half into the partner's
+// accumulator. That halves the candidates: of the three rows of cells around
+// a particle (neighbour_grid.hpp), it scans the part of its own row after it
+// and the row above.
+//
+// Determinism. A particle's partners lie in its own row (lower index) or in
+// the row below. Its terms are kept in two accumulators with one writer each:
+//   row[k][j]   its own lane sums plus the terms from lower-index particles
+//               of its row, written by the thread processing its row;
+//   below[k][j] the terms from the row below, written by the thread
+//               processing that row.
+// Rows are whole within a chunk of work and each is processed in index order,
+// so every accumulator receives its terms in the same order whatever the
+// thread count or chunking; the caller adds row + below after the sweep.
+// The eight-lane read-modify-writes never cross into another row's
+// accumulators (the ForwardRanges limits): a block that would is written lane
+// by lane.
+#pragma once
+
+#include <algorithm>
+#include <type_traits>
+
+#include "ooze/thread_pool.hpp"
+#include "simd.hpp"
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+// Calls f(std::true_type{}) or f(std::false_type{}): a run-time flag made a
+// compile-time one, so that the pair loops carry no branch on it.
+template <class F>
+void with_flag(bool flag, F&& f) {
+  if (flag)
+    f(std::true_type{});
+  else
+    f(std::false_type{});
+}
+
+template <int K>
+struct PairSums {
+  float* row[K];    // n entries each
+  float* below[K];  // n entries each
+};
+
+namespace pair_sweep_detail {
+
+// One candidate range of particle i, [begin, end): the kernel's terms for i go
+// to own, those for the partners are added to acc (this thread's up to limit,
+// see above).
+// (Blocks aligned to multiples of eight, so that consecutive particles' blocks
+// coincide in the store buffer, measured 10% slower: the extra lanes and mask.)
+// Always inlined, with the kernel: a kernel called through a reference keeps
+// its captured constants in memory, which the accumulator stores may alias, so
+// the compiler reloads them every iteration.
+template <int K, class Pair>
+__attribute__((always_inline)) inline void scan_range(Pair& pair, uint32_t begin, uint32_t end,
+                                                      uint32_t limit, float* const* acc,
+                                                      simd::vfloat* own) {
+  const simd::vint last = simd::splat_int(static_cast<int32_t>(end));
+  for (uint32_t j = begin; j < end; j += simd::kLanes) {
+    const simd::vint valid = simd::lane_index(static_cast<int32_t>(j)) < last;
+    simd::vfloat to_i[K], to_j[K];
+    pair(j, valid, to_i, to_j);
+    for (int k = 0; k < K; ++k)
+      own[k] += to_i[k];
+    if (j + simd::kLanes <= limit) {
+      for (int k = 0; k < K; ++k)
+        simd::store(acc[k] + j, simd::load(acc[k] + j) + to_j[k]);
+    } else {
+      for (uint32_t l = 0; l < end - j && l < simd::kLanes; ++l)
+        for (int k = 0; k < K; ++k)
+          acc[k][j + l] += to_j[k][l];
+    }
+  }
+}
+
+}  // namespace pair_sweep_detail
+
+// For every particle i, in parallel over rows of cells: pair = make_pair(i),
+// then pair(j, valid, to_i, to_j) for each block of eight candidates j..j+7
+// after i in its row and in the row above. valid marks the candidate lanes;
+// the kernel tests the distance itself and must leave zero in every lane of
+// to_i and to_j that is not a pair within h. Afterwards the sum of particle i's
+// terms is row[k][i] + below[k][i]. Positions are read through the kernel; the
+// arrays it loads eight at a time need simd::kLanes of padding.
+template <int K, class MakePair>
+void sweep_pairs_once(const WorldState& s, const PairSums<K>& sums, MakePair&& make_pair) {
+  const NeighbourGrid& g = s.grid;
+  const size_t n = s.n();
+  if (n == 0) return;
+  const int nx = g.nx(), ny = g.ny();
+  // About 2048 particles a chunk, for the pool to balance.
+  const size_t rows_per_chunk = std::max<size_t>(1, 2048 * static_cast<size_t>(ny) / n);
+  s.pool->parallel_for(
+      0, ny, rows_per_chunk, [&](size_t first_row, size_t end_row) __attribute__((flatten)) {
+        for (int cy = static_cast<int>(first_row); cy < static_cast<int>(end_row); ++cy) {
+          const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
+          if (row_b == row_e) continue;
+          // This thread is the only writer of this row's row sums and of the row
+          // above's below sums; the row below's thread cleared this row's.
+          const uint32_t above_e = g.row_begin(cy + 2);
+          for (int k = 0; k < K; ++k) {
+            std::fill(sums.row[k] + row_b, sums.row[k] + row_e, 0.0f);
+            std::fill(sums.below[k] + row_e, sums.below[k] + above_e, 0.0f);
+            if (cy == 0 || g.row_begin(cy - 1) == row_b)
+              std::fill(sums.below[k] + row_b, sums.below[k] + row_e, 0.0f);
+          }
+          for (int cx = 0; cx < nx; ++cx) {
+            const uint32_t cell = static_cast<uint32_t>(cy * nx + cx);
+            const uint32_t cell_b = g.cell_begin(cell), cell_e = g.cell_end(cell);
+            if (cell_b == cell_e) continue;
+            const NeighbourGrid::ForwardRanges r = g.forward_ranges(cx, cy);
+            for (uint32_t i = cell_b; i < cell_e; ++i) {
+              auto pair = make_pair(i);
+              simd::vfloat own[K];
+              for (int k = 0; k < K; ++k)
+                own[k] = simd::splat(0.0f);
+              pair_sweep_detail::scan_range<K>(pair, i + 1, r.row_end, r.row_limit, sums.row, own);
+              if (r.up_begin < r.up_end)
+                pair_sweep_detail::scan_range<K>(pair, r.up_begin, r.up_end, r.up_limit, sums.below,
+                                                 own);
+              for (int k = 0; k < K; ++k)
+                sums.row[k][i] += simd::sum(own[k]);
+            }
+          }
+        }
+      });
+}
+
+}  // namespace ooze::detail
