@@ -7,7 +7,14 @@
 // A substep makes some thirty parallel_for calls, a few hundred microseconds
 // apart. Waking a sleeping worker through a condition variable took about
 // 14 microseconds a call, so workers spin for a while before they sleep, and
-// chunks are taken with an atomic counter instead of a lock.
+// chunks are taken with atomic counters instead of a lock.
+//
+// Each thread first takes the chunks of its own contiguous share of the range,
+// then helps with the others'. So in pass after pass the same thread touches
+// the same particles, which stay in its core's cache; with chunks handed out
+// first come, first served, half of every pass's data came from the other
+// core's cache, and the memory-bound passes ran slower on two threads than
+// on one.
 #pragma once
 
 #include <atomic>
@@ -44,14 +51,21 @@ class ThreadPool {
 
  private:
   // One parallel_for call; it lives on the caller's stack until no worker holds it.
+  static constexpr int kMaxShares = 64;
+  // The next chunk of a thread's share, alone on its cache line.
+  struct alignas(64) ShareCursor {
+    std::atomic<size_t> next{0};
+  };
   struct Job {
     const std::function<void(size_t, size_t)>* fn = nullptr;
     size_t begin = 0, end = 0, grain = 1, chunks = 0;
-    std::atomic<size_t> next{0}, done{0};
+    int shares = 1;  // share k holds chunks [k chunks / shares, (k + 1) chunks / shares)
+    ShareCursor cursor[kMaxShares];
+    std::atomic<size_t> done{0};
   };
 
-  void worker_loop();
-  static void run_chunks(Job& job);
+  void worker_loop(int index);
+  static void run_chunks(Job& job, int self);
 
   std::vector<std::thread> workers_;
   std::atomic<Job*> job_{nullptr};

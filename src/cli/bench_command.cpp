@@ -129,6 +129,9 @@ nlohmann::json run_one(const BenchOptions& o, Workload workload, size_t particle
   j["stages"] = {{"grid", ms(Stage::kGrid)},       {"viscosity", ms(Stage::kViscosity)},
                  {"springs", ms(Stage::kSprings)}, {"relaxation", ms(Stage::kRelaxation)},
                  {"bodies", ms(Stage::kBodies)},   {"other", total - named}};
+  // Every stage of the substep by its own name, "other" split up.
+  for (size_t k = 0; k < static_cast<size_t>(Stage::kCount); ++k)
+    j["stages_detail"][stage_name(static_cast<Stage>(k))] = stage[k] * per;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   j["peak_rss_bytes"] = static_cast<int64_t>(usage.ru_maxrss) * 1024;

@@ -42,8 +42,8 @@ bool fill_padded_masses(WorldState& s) {
   const size_t n = s.n();
   const uint16_t* mat = s.p.material.data();
   bool one_material = true;
-  for (size_t i = 1; i < n && one_material; ++i)
-    one_material = mat[i] == mat[0];
+  for (size_t i = 1; i < n; ++i)  // no early exit: the compiler vectorises this
+    one_material &= mat[i] == mat[0];
   if (one_material) return true;  // the passes' one-material path needs no masses
   s.pad_mass.resize(n + simd::kLanes);
   for (size_t i = 0; i < n; ++i)
@@ -58,8 +58,7 @@ void relaxation_displacements(WorldState& s, float dt) {
   const float dt2 = dt * dt;
   const size_t nm = s.nmat();
   // Far-away padding: a padded lane is never within h of anything.
-  simd::padded_copy(s.p.x, s.pad_x, 1e30f);
-  simd::padded_copy(s.p.y, s.pad_y, 1e30f);
+  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, 1e30f}, {&s.p.y, &s.pad_y, 1e30f}});
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
   const uint16_t* mat = s.p.material.data();

@@ -25,7 +25,9 @@
 #pragma once
 
 #include <algorithm>
+#include <initializer_list>
 #include <type_traits>
+#include <vector>
 
 #include "ooze/thread_pool.hpp"
 #include "simd.hpp"
@@ -41,6 +43,26 @@ void with_flag(bool flag, F&& f) {
     f(std::true_type{});
   else
     f(std::false_type{});
+}
+
+// The padded copies the eight-lane loads read (simd::padded_copy), made in
+// one parallel loop: each copy's kLanes extra entries are set to its pad.
+struct PaddedCopy {
+  const std::vector<float>* from;
+  std::vector<float>* to;
+  float pad;
+};
+inline void padded_copies(ThreadPool& pool, std::initializer_list<PaddedCopy> copies) {
+  size_t n = 0;
+  for (const PaddedCopy& c : copies) {
+    n = c.from->size();
+    c.to->resize(n + simd::kLanes);
+    std::fill(c.to->begin() + n, c.to->end(), c.pad);
+  }
+  pool.parallel_for(0, n, 16384, [&](size_t begin, size_t end) {
+    for (const PaddedCopy& c : copies)
+      std::copy(c.from->begin() + begin, c.from->begin() + end, c.to->begin() + begin);
+  });
 }
 
 template <int K>
@@ -96,11 +118,17 @@ void sweep_pairs_once(const WorldState& s, const PairSums<K>& sums, MakePair&& m
   const size_t n = s.n();
   if (n == 0) return;
   const int nx = g.nx(), ny = g.ny();
-  // About 2048 particles a chunk, for the pool to balance.
-  const size_t rows_per_chunk = std::max<size_t>(1, 2048 * static_cast<size_t>(ny) / n);
+  // Chunks of whole rows holding about 2048 particles each, so that the pool's
+  // even shares of chunks are even shares of particles, the same particles
+  // each thread has in the other passes (thread_pool.hpp).
+  std::vector<int> cut{0};
+  for (int row = 0; row < ny; ++row)
+    if (g.row_begin(row + 1) - g.row_begin(cut.back()) >= 2048 || row + 1 == ny)
+      cut.push_back(row + 1);
   s.pool->parallel_for(
-      0, ny, rows_per_chunk, [&](size_t first_row, size_t end_row) __attribute__((flatten)) {
-        for (int cy = static_cast<int>(first_row); cy < static_cast<int>(end_row); ++cy) {
+      0, cut.size() - 1, 1, [&](size_t first_chunk, size_t end_chunk) __attribute__((flatten)) {
+        const int first_row = cut[first_chunk], end_row = cut[end_chunk];
+        for (int cy = first_row; cy < end_row; ++cy) {
           const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
           if (row_b == row_e) continue;
           // This thread is the only writer of this row's row sums and of the row

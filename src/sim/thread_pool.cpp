@@ -28,8 +28,9 @@ constexpr auto kSpinTime = std::chrono::microseconds(200);
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, kMaxShares);
   for (int i = 1; i < threads; ++i)
-    workers_.emplace_back([this] { worker_loop(); });
+    workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -43,17 +44,22 @@ ThreadPool::~ThreadPool() {
     worker.join();
 }
 
-void ThreadPool::run_chunks(Job& job) {
-  for (;;) {
-    const size_t chunk = job.next.fetch_add(1, std::memory_order_relaxed);
-    if (chunk >= job.chunks) return;
-    const size_t begin = job.begin + chunk * job.grain;
-    (*job.fn)(begin, std::min(job.end, begin + job.grain));
-    job.done.fetch_add(1, std::memory_order_release);
+void ThreadPool::run_chunks(Job& job, int self) {
+  // Own share first, then the others' in turn.
+  for (int k = 0; k < job.shares; ++k) {
+    const int share = (self + k) % job.shares;
+    const size_t share_end = job.chunks * (share + 1) / job.shares;
+    for (;;) {
+      const size_t chunk = job.cursor[share].next.fetch_add(1, std::memory_order_relaxed);
+      if (chunk >= share_end) break;
+      const size_t begin = job.begin + chunk * job.grain;
+      (*job.fn)(begin, std::min(job.end, begin + job.grain));
+      job.done.fetch_add(1, std::memory_order_release);
+    }
   }
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::worker_loop(int index) {
   uint64_t seen = 0;
   for (;;) {
     // Wait for a new generation: spin first, then sleep.
@@ -71,7 +77,7 @@ void ThreadPool::worker_loop() {
     // Announce first, then look: parallel_for clears job_ and then waits for
     // active_ to drop to zero, so a job is never freed while a worker holds it.
     active_.fetch_add(1);
-    if (Job* job = job_.load()) run_chunks(*job);
+    if (Job* job = job_.load()) run_chunks(*job, index);
     active_.fetch_sub(1);
   }
 }
@@ -92,6 +98,9 @@ void ThreadPool::parallel_for(size_t begin, size_t end, size_t grain,
   job.end = end;
   job.grain = grain;
   job.chunks = chunks;
+  job.shares = size();
+  for (int k = 0; k < job.shares; ++k)
+    job.cursor[k].next.store(chunks * k / job.shares, std::memory_order_relaxed);
   job_.store(&job);
   {
     // Under the lock, so that a worker between its check and its sleep does not miss it.
@@ -99,7 +108,7 @@ void ThreadPool::parallel_for(size_t begin, size_t end, size_t grain,
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  run_chunks(job);
+  run_chunks(job, 0);
   for (int spins = 0; job.done.load(std::memory_order_acquire) < chunks; ++spins) {
     if (spins < 4096)
       cpu_relax();

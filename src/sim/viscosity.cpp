@@ -56,10 +56,11 @@ void viscosity_impulses(WorldState& s, float dt) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const size_t nm = s.nmat();
-  simd::padded_copy(s.p.x, s.pad_x, 1e30f);  // far away: a padded lane is never within h
-  simd::padded_copy(s.p.y, s.pad_y, 1e30f);
-  simd::padded_copy(s.p.vx, s.pad_vx, 0.0f);
-  simd::padded_copy(s.p.vy, s.pad_vy, 0.0f);
+  // Positions padded far away: a padded lane is never within h.
+  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, 1e30f},
+                                   {&s.p.y, &s.pad_y, 1e30f},
+                                   {&s.p.vx, &s.pad_vx, 0.0f},
+                                   {&s.p.vy, &s.pad_vy, 0.0f}});
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
   const float* vx = s.pad_vx.data();
@@ -77,11 +78,26 @@ void viscosity_impulses(WorldState& s, float dt) {
 
   // Can any particle's damping reach 1? u <= 2 v_max for every pair.
   // Only the materials present count.
+  // Per-chunk maxima and materials, combined after (max and or do not depend on order).
+  constexpr size_t kScanGrain = 16384;
+  const size_t scan_chunks = ThreadPool::chunk_count(0, n, kScanGrain);
+  std::vector<float> chunk_v2(scan_chunks, 0.0f);
+  std::vector<char> chunk_present(scan_chunks * nm, 0);
+  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+    const size_t c = begin / kScanGrain;
+    float m = 0;
+    for (size_t i = begin; i < end; ++i)
+      m = std::max(m, vx[i] * vx[i] + vy[i] * vy[i]);
+    chunk_v2[c] = m;
+    for (size_t i = begin; i < end; ++i)
+      chunk_present[c * nm + mat[i]] = 1;
+  });
   float v2 = 0, sigma_max = 0, beta_max = 0;
   std::vector<char> present(nm, 0);
-  for (size_t i = 0; i < n; ++i) {
-    v2 = std::max(v2, vx[i] * vx[i] + vy[i] * vy[i]);
-    present[mat[i]] = 1;
+  for (size_t c = 0; c < scan_chunks; ++c) {
+    v2 = std::max(v2, chunk_v2[c]);
+    for (size_t m = 0; m < nm; ++m)
+      present[m] |= chunk_present[c * nm + m];
   }
   for (size_t m = 0; m < nm; ++m) {
     if (!present[m]) continue;
