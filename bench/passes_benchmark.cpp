@@ -166,8 +166,7 @@ enum class Pass {
   kForces,
   kViscosity,
   kPredict,
-  kAdjustSprings,
-  kSpringDisplacements,
+  kSprings,
   kRelax,
   kCouple,
   kCollisions,
@@ -185,10 +184,8 @@ const char* pass_name(Pass p) {
       return "apply_viscosity";
     case Pass::kPredict:
       return "predict_positions";
-    case Pass::kAdjustSprings:
-      return "adjust_springs";
-    case Pass::kSpringDisplacements:
-      return "apply_spring_displacements";
+    case Pass::kSprings:
+      return "relax_springs";
     case Pass::kRelax:
       return "relax_density";
     case Pass::kCouple:
@@ -208,8 +205,7 @@ bool runs_in_substep(const WorldState& s, Pass p) {
   switch (p) {
     case Pass::kViscosity:
       return s.any_viscosity;
-    case Pass::kAdjustSprings:
-    case Pass::kSpringDisplacements:
+    case Pass::kSprings:
       return s.any_springs;
     case Pass::kCouple:
       return !s.bodies.empty();
@@ -232,11 +228,8 @@ bool run_pass(WorldState& s, Pass p, float dt) {
     case Pass::kPredict:
       d::predict_positions(s, dt);
       break;
-    case Pass::kAdjustSprings:
-      d::adjust_springs(s, dt);
-      break;
-    case Pass::kSpringDisplacements:
-      d::apply_spring_displacements(s, dt);
+    case Pass::kSprings:
+      d::relax_springs(s, dt);
       break;
     case Pass::kRelax:
       d::relax_density(s, dt);
@@ -259,7 +252,7 @@ bool run_pass(WorldState& s, Pass p, float dt) {
 // saved state between two steps, then the passes that precede `stop`, as
 // substep() runs them (with the Box2D world World::step() would have built).
 // So each pass sees what it reads in a real substep: a grid that matches the
-// particles, springs in particle order, predicted positions, corrections.
+// particles, the spring rows, predicted positions, corrections.
 void prepare(Fixture& f, Pass stop) {
   restore(f);
   WorldState& s = f.s();
@@ -309,8 +302,7 @@ void set_common_counters(benchmark::State& state, Fixture& f) {
   state.counters["particles"] = static_cast<double>(s.n());
   state.counters["dt_ms"] = 1e3 * f.dt;
   state.counters["threads"] = s.threads;
-  if (s.springs.stored() > 0)
-    state.counters["springs"] = static_cast<double>(s.springs.stored() / 2);
+  if (s.springs.stored() > 0) state.counters["springs"] = static_cast<double>(s.springs.stored());
   if (!s.bodies.empty()) state.counters["bodies"] = static_cast<double>(s.bodies.size());
 }
 
@@ -413,17 +405,11 @@ void register_benchmarks() {
   // Each pass on the workload that exercises it. sort_by_cell also on slime,
   // where it permutes the spring rows too.
   const std::vector<std::pair<Pass, Workload>> passes = {
-      {Pass::kSort, Workload::kWater},
-      {Pass::kSort, Workload::kSlime},
-      {Pass::kForces, Workload::kWater},
-      {Pass::kViscosity, Workload::kWater},
-      {Pass::kPredict, Workload::kWater},
-      {Pass::kAdjustSprings, Workload::kSlime},
-      {Pass::kSpringDisplacements, Workload::kSlime},
-      {Pass::kRelax, Workload::kWater},
-      {Pass::kCouple, Workload::kBodies},
-      {Pass::kCollisions, Workload::kWater},
-      {Pass::kVelocities, Workload::kWater},
+      {Pass::kSort, Workload::kWater},       {Pass::kSort, Workload::kSlime},
+      {Pass::kForces, Workload::kWater},     {Pass::kViscosity, Workload::kWater},
+      {Pass::kPredict, Workload::kWater},    {Pass::kSprings, Workload::kSlime},
+      {Pass::kRelax, Workload::kWater},      {Pass::kCouple, Workload::kBodies},
+      {Pass::kCollisions, Workload::kWater}, {Pass::kVelocities, Workload::kWater},
   };
   for (const auto& [pass, w] : passes)
     sized(benchmark::RegisterBenchmark(name("pass", pass_name(pass), w).c_str(), BM_Pass, w, pass),

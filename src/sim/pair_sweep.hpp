@@ -65,6 +65,18 @@ inline void padded_copies(ThreadPool& pool, std::initializer_list<PaddedCopy> co
   });
 }
 
+// Chunks of whole rows of cells holding about `particles` each: chunk k is
+// rows [cut[k], cut[k + 1]). The pool's even shares of chunks are then even
+// shares of particles, the same particles each thread has in the other
+// passes (thread_pool.hpp).
+inline std::vector<int> row_chunks(const NeighbourGrid& g, uint32_t particles = 2048) {
+  std::vector<int> cut{0};
+  for (int row = 0; row < g.ny(); ++row)
+    if (g.row_begin(row + 1) - g.row_begin(cut.back()) >= particles || row + 1 == g.ny())
+      cut.push_back(row + 1);
+  return cut;
+}
+
 template <int K>
 struct PairSums {
   float* row[K];    // n entries each
@@ -118,13 +130,7 @@ void sweep_pairs_once(const WorldState& s, const PairSums<K>& sums, MakePair&& m
   const size_t n = s.n();
   if (n == 0) return;
   const int nx = g.nx(), ny = g.ny();
-  // Chunks of whole rows holding about 2048 particles each, so that the pool's
-  // even shares of chunks are even shares of particles, the same particles
-  // each thread has in the other passes (thread_pool.hpp).
-  std::vector<int> cut{0};
-  for (int row = 0; row < ny; ++row)
-    if (g.row_begin(row + 1) - g.row_begin(cut.back()) >= 2048 || row + 1 == ny)
-      cut.push_back(row + 1);
+  const std::vector<int> cut = row_chunks(g);
   s.pool->parallel_for(
       0, cut.size() - 1, 1, [&](size_t first_chunk, size_t end_chunk) __attribute__((flatten)) {
         const int first_row = cut[first_chunk], end_row = cut[end_chunk];

@@ -96,6 +96,20 @@ inline bool any(vint mask) {
 #endif
 }
 
+// Bit k set where lane k of the mask is set.
+inline uint32_t mask_bits(vint mask) {
+#if defined(__AVX__)
+  __m256 m;
+  std::memcpy(&m, &mask, sizeof m);
+  return static_cast<uint32_t>(_mm256_movemask_ps(m));
+#else
+  uint32_t bits = 0;
+  for (int k = 0; k < kLanes; ++k)
+    bits |= mask[k] ? 1u << k : 0u;
+  return bits;
+#endif
+}
+
 // Copies v into out with kLanes more elements after it, set to pad, so that
 // eight-wide loads at the end of a candidate range stay in bounds.
 inline void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {

@@ -1,145 +1,243 @@
 // Springs: adjustment (Clavet et al. 2005 Algorithm 4, with section 5.1's
-// elastic springs) and displacements (Algorithm 3).
+// elastic springs) and displacements (Algorithm 3), in one pass.
 //
-// Springs join particles of the same spring material and are stored at both
-// ends (particles.hpp). Both ends compute the same length r from the same two
-// positions and apply the same update to the same rest length, so the two
-// copies stay bit-identical without any communication between threads.
+// Springs join particles of the same spring material. Each spring is stored
+// once, in the row of its end with the lower stable id (particles.hpp), and
+// only that end makes it: half the springs of storing both ends, and nothing
+// to move when the particles are sorted.
+//
+// Nothing moves between Algorithm 4 and Algorithm 3, so one pass does both:
+// for each spring it finds the partner and the length r once, updates the
+// rest length L, and applies D = dt^2 k (1 - L/h)(L - r) to both ends. A new
+// spring has L = r and moves nothing this substep.
+//
+// The pass rebuilds every row from the old one, in parallel over chunks of
+// whole rows of cells; each chunk writes its rows into its own block, so no
+// row is copied twice and no thread waits for another's counts. The two equal
+// and opposite halves of D go to both ends in an order that does not depend
+// on the thread count: as in pair_sweep.hpp, a particle's terms from its own
+// row of cells, the row below and the row above go to three accumulators with
+// one writing thread each; the few springs stretched across more rows go to a
+// list applied in order afterwards.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
+#include "pair_sweep.hpp"
+#include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
 
 namespace {
+
 constexpr size_t kBlock = 2048;
+using simd::vfloat;
+using simd::vint;
 
-struct BlockOutput {
-  std::vector<uint32_t> count;  // springs per particle of the block
-  std::vector<uint32_t> partner;
-  std::vector<float> rest;
-};
-}  // namespace
-
-void adjust_springs(WorldState& s, float dt) {
+// Calls fn(j, r2) for every particle j within h of particle i that has i's
+// material and a higher id: the pairs whose spring i would own. The distance
+// test runs eight candidates at a time; the few within h go one by one.
+template <class Fn>
+void for_each_owned_neighbour(const WorldState& s, const float* x, const float* y, uint32_t i,
+                              float h2, Fn&& fn) {
+  const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]), h2v = simd::splat(h2);
+  const uint32_t* id = s.p.id.data();
   const size_t n = s.n();
-  const float h = s.settings.h, h2 = h * h;
-  const Particles& p = s.p;
-  const Springs& old = s.springs;
-  const size_t blocks = ThreadPool::chunk_count(0, n, kBlock);
-  std::vector<BlockOutput> out(blocks);
-
-  s.threads_pool().parallel_for(0, n, kBlock, [&](size_t begin, size_t end) {
-    BlockOutput& o = out[begin / kBlock];
-    o.count.assign(end - begin, 0);
-    std::vector<uint32_t> linked;
-    for (size_t i = begin; i < end; ++i) {
-      const MaterialConstants& m = s.mc[p.material[i]];
-      if (m.springs == SpringMode::kNone) continue;
-      const size_t first = o.partner.size();
-      // The current indices of i's partners, sorted: the search for new
-      // springs below walks them alongside the neighbours (which come in
-      // increasing index order) instead of scanning every spring for every
-      // neighbour.
-      linked.clear();
-      // Existing springs: plastic flow of the rest length, then removal.
-      for (uint32_t k = old.offset[i]; k < old.offset[i + 1]; ++k) {
-        const uint32_t j = s.index_of_id[old.partner[k]];
-        if (j == kNoIndex) continue;  // the partner was removed
-        linked.push_back(j);
-        const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-        const float r = std::sqrt(dx * dx + dy * dy);
-        float rest = old.rest[k];
-        if (m.springs == SpringMode::kPlastic) {
-          // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
-          if (r > rest + m.yield_stretch * rest)
-            rest += dt * m.alpha_stretch * (r - rest - m.yield_stretch * rest);
-          else if (r < rest - m.yield_compress * rest)
-            rest -= dt * m.alpha_compress * (rest - m.yield_compress * rest - r);
-          if (rest > h) continue;  // Alg. 4 lines 13-14
-        } else if (m.tear_ratio > 0 && r > m.tear_ratio * rest) {
-          continue;  // an elastic spring torn apart
-        }
-        o.partner.push_back(old.partner[k]);
-        o.rest.push_back(rest);
+  const uint32_t id_i = id[i];
+  const vint own_id = simd::splat_int(static_cast<int32_t>(id_i));  // ids are below 2^31
+  const uint16_t mat_i = s.p.material[i];
+  for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+    for (uint32_t j0 = b; j0 < e; j0 += simd::kLanes) {
+      const vfloat dx = simd::load(x + j0) - xi, dy = simd::load(y + j0) - yi;
+      const vfloat r2 = dx * dx + dy * dy;
+      vint near = r2 < h2v;
+      if (j0 + simd::kLanes <= n) {
+        // The owner test too, on eight ids at once: which end owns is a coin
+        // toss, and as a branch it was mispredicted half the time.
+        vint partner_id;
+        std::memcpy(&partner_id, id + j0, sizeof partner_id);
+        near &= partner_id > own_id;
       }
-      // New springs with rest length r_ij (Alg. 4 line 5): plastic materials with
-      // every neighbour, elastic ones only when one of the pair is newborn (5.1).
-      std::sort(linked.begin(), linked.end());
-      size_t next_linked = 0;
-      for_each_neighbour(s, p.x.data(), p.y.data(), i, h2,
-                         [&](uint32_t j, float dx, float dy, float) {
-                           while (next_linked < linked.size() && linked[next_linked] < j)
-                             ++next_linked;
-                           if (next_linked < linked.size() && linked[next_linked] == j) return;
-                           if (p.material[j] != p.material[i]) return;
-                           if (m.springs == SpringMode::kElastic && !p.newborn[i] && !p.newborn[j])
-                             return;
-                           o.partner.push_back(p.id[j]);
-                           o.rest.push_back(std::sqrt(dx * dx + dy * dy));
-                         });
-      o.count[i - begin] = static_cast<uint32_t>(o.partner.size() - first);
+      uint32_t bits = simd::mask_bits(near);
+      if (e - j0 < static_cast<uint32_t>(simd::kLanes)) bits &= (1u << (e - j0)) - 1;
+      while (bits) {
+        const int k = __builtin_ctz(bits);
+        bits &= bits - 1;
+        const uint32_t j = j0 + k;
+        if (id[j] <= id_i || s.p.material[j] != mat_i) continue;
+        fn(j, r2[k]);
+      }
     }
   });
-
-  // Concatenate the blocks in order.
-  Springs& next = s.springs_scratch;
-  next.offset.resize(n + 1);
-  next.offset[0] = 0;
-  size_t total = 0;
-  for (size_t b = 0; b < blocks; ++b)
-    total += out[b].partner.size();
-  next.partner.resize(total);
-  next.rest.resize(total);
-  size_t at = 0;
-  for (size_t b = 0; b < blocks; ++b) {
-    const size_t begin = b * kBlock;
-    for (size_t k = 0; k < out[b].count.size(); ++k)
-      next.offset[begin + k + 1] = next.offset[begin + k] + out[b].count[k];
-    std::copy(out[b].partner.begin(), out[b].partner.end(), next.partner.begin() + at);
-    std::copy(out[b].rest.begin(), out[b].rest.end(), next.rest.begin() + at);
-    at += out[b].partner.size();
-  }
-  std::swap(s.springs, next);
-  std::fill(s.p.newborn.begin(), s.p.newborn.end(), 0);
 }
 
-void apply_spring_displacements(WorldState& s, float dt) {
+}  // namespace
+
+void relax_springs(WorldState& s, float dt) {
   const size_t n = s.n();
-  const float h = s.settings.h;
-  const float dt2 = dt * dt;
+  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h, dt2 = dt * dt;
   const Particles& p = s.p;
-  const Springs& sp = s.springs;
+  const NeighbourGrid& g = s.grid;
+  const Springs& old = s.springs;
+  Springs& next = s.springs_scratch;
+  const size_t ids = s.next_id;
+  next.count.assign(ids, 0);
+  next.begin.resize(ids);
+  next.block.resize(ids);
+  const std::vector<int> cut = row_chunks(g);
+  const size_t chunks = cut.size() - 1;
+  next.blocks.resize(chunks);
+  std::vector<size_t> chunk_total(chunks, 0);
+  padded_copies(s.threads_pool(), {{&p.x, &s.pad_x, 1e30f}, {&p.y, &s.pad_y, 1e30f}});
+  const float* x = s.pad_x.data();
+  const float* y = s.pad_y.data();
+
+  // Each particle's displacement from springs owned in its own row of cells,
+  // the row below and the row above (see the top of the file).
   s.disp_x.resize(n);
   s.disp_y.resize(n);
-  s.threads_pool().parallel_for(0, n, kBlock, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      float dx_sum = 0, dy_sum = 0;
-      const float k_spring = s.mc[p.material[i]].k_spring;
-      for (uint32_t k = sp.offset[i]; k < sp.offset[i + 1]; ++k) {
-        const uint32_t j = s.index_of_id[sp.partner[k]];
-        const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-        const float r = std::sqrt(dx * dx + dy * dy);
-        float ux, uy;
-        if (r > 1e-6f * h) {
-          ux = dx / r;
-          uy = dy / r;
-        } else {
-          const Vec2 d = coincident_direction(p.id[i], p.id[j]);
-          ux = d.x;
-          uy = d.y;
-        }
-        const float rest = sp.rest[k];
-        // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; x_i -= D/2 (line 3)
-        const float d = dt2 * k_spring * (1.0f - rest / h) * (rest - r);
-        dx_sum -= 0.5f * d * ux;
-        dy_sum -= 0.5f * d * uy;
-      }
-      s.disp_x[i] = dx_sum;
-      s.disp_y[i] = dy_sum;
+  s.pair_below_x.resize(n);
+  s.pair_below_y.resize(n);
+  s.pair_above_x.resize(n);
+  s.pair_above_y.resize(n);
+  float* const acc_x[3] = {s.pair_above_x.data(), s.disp_x.data(), s.pair_below_x.data()};
+  float* const acc_y[3] = {s.pair_above_y.data(), s.disp_y.data(), s.pair_below_y.data()};
+  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+    for (int k = 0; k < 3; ++k) {
+      std::fill(acc_x[k] + begin, acc_x[k] + end, 0.0f);
+      std::fill(acc_y[k] + begin, acc_y[k] + end, 0.0f);
     }
   });
+  struct FarTerm {
+    uint32_t j;
+    float x, y;
+  };
+  std::vector<std::vector<FarTerm>> far(chunks);
+
+  s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
+    std::vector<uint8_t> linked;  // per particle of the window, see below
+    for (size_t c = first_chunk; c < end_chunk; ++c) {
+      Springs::Block& out = next.blocks[c];
+      out.partner.clear();
+      out.rest.clear();
+      // Every neighbour of the chunk's particles lies in its rows or the rows
+      // next to them: the window where a particle's linked partners are marked
+      // while its neighbours are searched for new ones.
+      const uint32_t window = g.row_begin(std::max(cut[c] - 1, 0));
+      linked.assign(g.row_begin(cut[c + 1] + 1) - window, 0);
+      for (int cy = cut[c]; cy < cut[c + 1]; ++cy) {
+        for (uint32_t i = g.row_begin(cy); i < g.row_begin(cy + 1); ++i) {
+          const uint32_t a = p.id[i];
+          const size_t row_start = out.partner.size();
+          next.block[a] = static_cast<uint32_t>(c);
+          next.begin[a] = static_cast<uint32_t>(row_start);
+          const MaterialConstants& m = s.mc[p.material[i]];
+          if (m.springs == SpringMode::kNone) continue;
+          const bool plastic = m.springs == SpringMode::kPlastic;
+          // Local copies: the stores below could alias the table, and the
+          // compiler would reload them for every spring.
+          const float yield_stretch = m.yield_stretch, yield_compress = m.yield_compress;
+          const float alpha_stretch = m.alpha_stretch, alpha_compress = m.alpha_compress;
+          const float tear_ratio = m.tear_ratio, k_spring = m.k_spring;
+          // The rows below, at and above i's, as index ranges: a partner's row
+          // by comparisons rather than an integer division per spring.
+          const uint32_t below_begin = g.row_begin(std::max(cy - 1, 0));
+          const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
+          const uint32_t above_end = g.row_begin(cy + 2);
+
+          // Existing springs: plastic flow of the rest length, removal, and
+          // the displacement of those kept.
+          const Springs::Row row = old.row(a);
+          float own_x = 0, own_y = 0;
+          for (uint32_t k = 0; k < row.count; ++k) {
+            const uint32_t j = s.index_of_id[row.partner[k]];
+            if (j == kNoIndex) continue;  // the partner was removed
+            if (j - window < linked.size()) linked[j - window] = 1;
+            const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+            const float r = std::sqrt(dx * dx + dy * dy);
+            float rest = row.rest[k];
+            if (plastic) {
+              // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
+              const float stretched = rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
+              const float compressed =
+                  rest - dt * alpha_compress * (rest - yield_compress * rest - r);
+              rest = r > rest + yield_stretch * rest    ? stretched
+                     : r < rest - yield_compress * rest ? compressed
+                                                        : rest;
+              if (rest > h) continue;  // Alg. 4 lines 13-14
+            } else if (tear_ratio > 0 && r > tear_ratio * rest) {
+              continue;  // an elastic spring torn apart
+            }
+            out.partner.push_back(row.partner[k]);
+            out.rest.push_back(rest);
+            // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
+            // x_i -= D/2, x_j += D/2
+            float ux, uy;
+            if (r > 1e-6f * h) {
+              const float inv_r = 1.0f / r;
+              ux = dx * inv_r;
+              uy = dy * inv_r;
+            } else {
+              const Vec2 d = coincident_direction(a, row.partner[k]);
+              ux = d.x;
+              uy = d.y;
+            }
+            const float d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
+            const float half_x = 0.5f * d * ux, half_y = 0.5f * d * uy;
+            own_x -= half_x;
+            own_y -= half_y;
+            // The partner's accumulator by its row: below, same, above. An
+            // index rather than branches: the three are about equally likely.
+            if (j >= below_begin && j < above_end) {
+              const int rows_up = (j >= row_b) + (j >= row_e);
+              acc_x[rows_up][j] += half_x;
+              acc_y[rows_up][j] += half_y;
+            } else {
+              far[c].push_back({j, half_x, half_y});
+            }
+          }
+          acc_x[1][i] += own_x;
+          acc_y[1][i] += own_y;
+
+          // New springs with rest length r_ij (Alg. 4 line 5): plastic materials
+          // with every neighbour, elastic ones only when one of the pair is
+          // newborn (5.1). A pair linked at the start of the substep is not
+          // linked again, even if its spring was just removed. L = r: a new
+          // spring moves nothing this substep.
+          for_each_owned_neighbour(s, x, y, i, h2, [&](uint32_t j, float r2) {
+            if (linked[j - window]) return;
+            if (!plastic && !p.newborn[i] && !p.newborn[j]) return;
+            out.partner.push_back(p.id[j]);
+            out.rest.push_back(std::sqrt(r2));
+          });
+          for (uint32_t k = 0; k < row.count; ++k) {
+            const uint32_t j = s.index_of_id[row.partner[k]];
+            if (j != kNoIndex && j - window < linked.size()) linked[j - window] = 0;
+          }
+          next.count[a] = static_cast<uint32_t>(out.partner.size() - row_start);
+        }
+      }
+      chunk_total[c] = out.partner.size();
+    }
+  });
+  next.total = 0;
+  for (size_t total : chunk_total)
+    next.total += total;
+  std::swap(s.springs, next);
+  std::fill(s.p.newborn.begin(), s.p.newborn.end(), 0);
+
+  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      acc_x[1][i] += acc_x[0][i] + acc_x[2][i];
+      acc_y[1][i] += acc_y[0][i] + acc_y[2][i];
+    }
+  });
+  for (const std::vector<FarTerm>& terms : far)
+    for (const FarTerm& term : terms) {
+      acc_x[1][term.j] += term.x;
+      acc_y[1][term.j] += term.y;
+    }
   apply_displacements(s);
 }
 

@@ -18,7 +18,7 @@ namespace ooze {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-constexpr uint32_t kVersion = 2;                     // 2: rigid bodies
+constexpr uint32_t kVersion = 3;  // 2: rigid bodies; 3: springs stored once, by owner id
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {
@@ -259,9 +259,12 @@ void serialize(A& ar, detail::WorldState& s) {
   ar.array(p.id);
   ar.array(p.life);
   ar.array(p.newborn);
-  ar.array(s.springs.offset);
-  ar.array(s.springs.partner);
-  ar.array(s.springs.rest);
+  // Springs in the canonical layout (Springs::compact): per id its count, then
+  // all rows in id order.
+  s.springs.blocks.resize(1);
+  ar.array(s.springs.count);
+  ar.array(s.springs.blocks[0].partner);
+  ar.array(s.springs.blocks[0].rest);
 }
 
 // Everything a loaded state must satisfy before a World may use it.
@@ -308,14 +311,20 @@ void check_consistency(const detail::WorldState& s) {
          "body definition");
     need(b.def.shape != BodyDef::Shape::kPolygon || b.def.vertices.size() >= 3, "body polygon");
   }
-  const auto& off = s.springs.offset;
-  need(off.size() == n + 1 && off[0] == 0, "spring rows");
-  for (size_t i = 0; i < n; ++i)
-    need(off[i] <= off[i + 1], "spring rows not increasing");
-  need(off[n] == s.springs.partner.size() && s.springs.rest.size() == s.springs.partner.size(),
+  const detail::Springs& sp = s.springs;
+  need(sp.count.size() <= s.next_id, "spring rows");
+  uint64_t total = 0;
+  for (uint32_t c : sp.count)
+    total += c;
+  need(sp.blocks.size() == 1 && total == sp.blocks[0].partner.size() &&
+           sp.blocks[0].rest.size() == sp.blocks[0].partner.size(),
        "spring arrays");
-  for (uint32_t partner : s.springs.partner)
-    need(partner < s.next_id, "spring partner id");
+  uint64_t at = 0;
+  for (uint32_t a = 0; a < sp.count.size(); ++a)
+    for (uint32_t k = 0; k < sp.count[a]; ++k, ++at) {
+      const uint32_t partner = sp.blocks[0].partner[at];
+      need(partner < s.next_id && partner > a, "spring partner id");
+    }
 }
 
 }  // namespace
@@ -324,6 +333,7 @@ void World::save(std::ostream& out) const {
   Writer w;
   detail::WorldState& s = *state_;
   detail::extend_spring_rows(s);  // rows for particles added since the last substep
+  s.springs.compact();            // the canonical layout; the rows are unchanged
   serialize(w, s);
   const std::string& payload = w.data();
   const uint32_t version = kVersion;
@@ -364,6 +374,8 @@ World World::load(std::istream& in) {
   serialize(r, s);
   if (!r.at_end()) throw StateFileError("damaged state file (trailing bytes)");
   check_consistency(s);
+  s.springs.index_compact();
+  detail::extend_spring_rows(s);
   detail::rebuild_derived(s);
   detail::rebuild_id_index(s);
   world.set_threads(0);

@@ -171,31 +171,20 @@ float lattice_sum_linear(const WorldState& s) {
 }
 
 void extend_spring_rows(WorldState& s) {
-  std::vector<uint32_t>& offset = s.springs.offset;
-  offset.resize(s.n() + 1, offset.empty() ? 0 : offset.back());
+  s.springs.extend(s.next_id);
 }
 
 void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
-  extend_spring_rows(s);
-  const Springs& sp = s.springs;
-  if (sp.stored() > 0) {
-    Springs& next = s.springs_scratch;
-    next.offset.assign(1, 0);
-    next.partner.clear();
-    next.rest.clear();
-    for (size_t i = 0; i < s.n(); ++i) {
-      if (!keep[i]) continue;
-      next.partner.insert(next.partner.end(), sp.partner.begin() + sp.offset[i],
-                          sp.partner.begin() + sp.offset[i + 1]);
-      next.rest.insert(next.rest.end(), sp.rest.begin() + sp.offset[i],
-                       sp.rest.begin() + sp.offset[i + 1]);
-      next.offset.push_back(static_cast<uint32_t>(next.partner.size()));
-    }
-    std::swap(s.springs, next);
+  // A removed particle's own row goes now; springs that other rows hold to it
+  // go at the next adjustment, which finds no index for it.
+  Springs& sp = s.springs;
+  sp.extend(s.next_id);
+  for (size_t i = 0; i < s.n(); ++i) {
+    if (keep[i]) continue;
+    sp.total -= sp.count[s.p.id[i]];
+    sp.count[s.p.id[i]] = 0;
   }
   s.p.compact(keep);
-  extend_spring_rows(s);
-  if (sp.stored() == 0) std::fill(s.springs.offset.begin(), s.springs.offset.end(), 0u);
 }
 
 size_t remove_particles_inside_body(WorldState& s, size_t k) {
@@ -236,27 +225,9 @@ void rebuild_id_index(WorldState& s) {
 // Stage 5 of DESIGN.md, moved to the start of the substep (see the top of this file).
 void sort_by_cell(WorldState& s) {
   const size_t n = s.n();
-  Springs& sp = s.springs;
   extend_spring_rows(s);
   s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order, s.pool.get());
-  s.p.permute(s.order, s.scratch, s.pool.get());
-  if (sp.stored() > 0) {
-    Springs& next = s.springs_scratch;
-    next.offset.resize(n + 1);
-    next.partner.resize(sp.stored());
-    next.rest.resize(sp.stored());
-    next.offset[0] = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const uint32_t o = s.order[i];
-      const uint32_t count = sp.offset[o + 1] - sp.offset[o];
-      std::copy_n(sp.partner.begin() + sp.offset[o], count, next.partner.begin() + next.offset[i]);
-      std::copy_n(sp.rest.begin() + sp.offset[o], count, next.rest.begin() + next.offset[i]);
-      next.offset[i + 1] = next.offset[i] + count;
-    }
-    std::swap(sp, next);
-  } else {
-    std::fill(sp.offset.begin(), sp.offset.end(), 0u);
-  }
+  s.p.permute(s.order, s.scratch, s.pool.get());  // springs are kept by id: nothing to move
   rebuild_id_index(s);
 }
 
@@ -346,7 +317,8 @@ World::World(const WorldConfig& config) : World() {
     s.p.push_back(q.position.x, q.position.y, q.velocity.x, q.velocity.y,
                   static_cast<uint16_t>(q.material), s.next_id++,
                   std::numeric_limits<float>::infinity());
-  s.springs.offset.assign(s.n() + 1, 0);
+  s.springs = {};
+  s.springs.extend(s.next_id);
   detail::rebuild_derived(s);
   // A body displaces the fluid it is placed in.
   for (size_t k = 0; k < s.bodies.size(); ++k)
@@ -447,8 +419,7 @@ bool substep(WorldState& s, float dt) {
   }
   if (springs_needed(s)) {
     StageTimer t(s, Stage::kSprings);
-    adjust_springs(s, dt);
-    apply_spring_displacements(s, dt);
+    relax_springs(s, dt);
   }
   {
     StageTimer t(s, Stage::kRelaxation);
@@ -524,17 +495,18 @@ const uint32_t* World::id() const {
   return state_->p.id.data();
 }
 size_t World::spring_count() const {
-  return state_->springs.stored() / 2;
+  return state_->springs.stored();
 }
 
 std::vector<World::SpringRecord> World::springs() const {
   const WorldState& s = *state_;
   std::vector<SpringRecord> out;
-  const size_t rows = std::min(s.n(), s.springs.offset.size() - 1);
-  for (size_t i = 0; i < rows; ++i)
-    for (uint32_t k = s.springs.offset[i]; k < s.springs.offset[i + 1]; ++k)
-      if (s.p.id[i] < s.springs.partner[k])
-        out.push_back({s.p.id[i], s.springs.partner[k], s.springs.rest[k]});
+  out.reserve(s.springs.stored());
+  for (size_t i = 0; i < s.n(); ++i) {
+    const detail::Springs::Row row = s.springs.row(s.p.id[i]);
+    for (uint32_t k = 0; k < row.count; ++k)
+      out.push_back({s.p.id[i], row.partner[k], row.rest[k]});
+  }
   std::sort(out.begin(), out.end(), [](const SpringRecord& a, const SpringRecord& b) {
     return a.a != b.a ? a.a < b.a : a.b < b.b;
   });
@@ -728,8 +700,14 @@ uint64_t World::state_hash() const {
   f.array(s.p.vy);
   f.array(s.p.id);
   f.array(s.p.material);
-  f.array(s.springs.partner);
-  f.array(s.springs.rest);
+  // The springs row by row in id order: what they are, not how they are laid out.
+  for (uint32_t a = 0; a < s.springs.count.size(); ++a) {
+    const detail::Springs::Row row = s.springs.row(a);
+    if (row.count == 0) continue;
+    f.bytes(&a, sizeof a);
+    f.bytes(row.partner, row.count * sizeof *row.partner);
+    f.bytes(row.rest, row.count * sizeof *row.rest);
+  }
   for (const BodyState& b : s.bodies) {
     f.bytes(&b.position, sizeof b.position);
     f.bytes(&b.angle, sizeof b.angle);

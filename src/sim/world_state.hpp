@@ -124,6 +124,8 @@ struct WorldState {
   std::vector<float> pressure, pressure_near, dvx, dvy, damping;
   // The pair sweeps' sums from the row below (pair_sweep.hpp), for any pass.
   std::vector<float> pair_below_x, pair_below_y;
+  // The spring displacements' sums from the row above (springs.cpp).
+  std::vector<float> pair_above_x, pair_above_y;
   // Displacement of the current pass, and the sum of all position corrections
   // since the prediction (see apply_displacements).
   std::vector<float> disp_x, disp_y, corr_x, corr_y;
@@ -215,9 +217,9 @@ void apply_viscosity(WorldState& s, float dt);  // viscosity.cpp
 void viscosity_impulses(WorldState& s, float dt);            // viscosity.cpp
 void viscosity_impulses_reference(WorldState& s, float dt);  // viscosity_reference.cpp
 void predict_positions(WorldState& s, float dt);             // forces.cpp
-void adjust_springs(WorldState& s, float dt);                // springs.cpp
-void apply_spring_displacements(WorldState& s, float dt);    // springs.cpp
-void relax_density(WorldState& s, float dt);                 // density_relaxation.cpp
+// Alg. 4 then Alg. 3, in one pass (springs.cpp).
+void relax_springs(WorldState& s, float dt);
+void relax_density(WorldState& s, float dt);  // density_relaxation.cpp
 // The displacements of relax_density (disp_x, disp_y, boundary pushes), not applied;
 // and the plain scalar version the tests compare them with.
 void relaxation_displacements(WorldState& s, float dt);  // density_relaxation.cpp
