@@ -131,6 +131,10 @@ void Springs::index_compact() {
     at += count[a];
   }
   total = at;
+  for (Block& b : blocks) {
+    b.partner.resize(total + kPadding, 0);
+    b.rest.resize(total + kPadding, 0.0f);
+  }
 }
 
 }  // namespace ooze::detail

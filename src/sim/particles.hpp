@@ -42,6 +42,9 @@ struct Particles {
 // blocks, one per chunk of particles that built them (springs.cpp): block[a],
 // from begin[a], count[a] springs. Ids without a row have count 0.
 struct Springs {
+  // Entries after a block's last row, so that eight-wide loads of a row stay
+  // inside its block.
+  static constexpr size_t kPadding = 8;
   struct Block {
     std::vector<uint32_t> partner;  // stable id of the higher-id end
     std::vector<float> rest;        // rest length L, m
@@ -71,7 +74,8 @@ struct Springs {
   // Rewrites the rows into one block in id order: the canonical layout that
   // state files and the state hash see (the rows' contents do not change).
   void compact();
-  // After blocks[0] and count were loaded in that layout: the rest of it.
+  // After blocks[0] (without padding) and count were set in that layout: the
+  // rest of it, the padding included.
   void index_compact();
 };
 

@@ -96,6 +96,44 @@ inline bool any(vint mask) {
 #endif
 }
 
+// base[index[k]] in lane k where mask[k] is set, 0 elsewhere; the other lanes'
+// addresses are not read.
+inline vfloat gather(const float* base, vint index, vint mask) {
+#if defined(__AVX2__)
+  __m256i i, m;
+  std::memcpy(&i, &index, sizeof i);
+  std::memcpy(&m, &mask, sizeof m);
+  const __m256 v =
+      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, i, _mm256_castsi256_ps(m), 4);
+  vfloat out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
+#else
+  vfloat out = splat(0.0f);
+  for (int k = 0; k < kLanes; ++k)
+    if (mask[k]) out[k] = base[index[k]];
+  return out;
+#endif
+}
+
+inline vint gather(const uint32_t* base, vint index, vint mask) {
+#if defined(__AVX2__)
+  __m256i i, m;
+  std::memcpy(&i, &index, sizeof i);
+  std::memcpy(&m, &mask, sizeof m);
+  const __m256i v = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(),
+                                                reinterpret_cast<const int*>(base), i, m, 4);
+  vint out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
+#else
+  vint out = splat_int(0);
+  for (int k = 0; k < kLanes; ++k)
+    if (mask[k]) out[k] = static_cast<int32_t>(base[index[k]]);
+  return out;
+#endif
+}
+
 // Bit k set where lane k of the mask is set.
 inline uint32_t mask_bits(vint mask) {
 #if defined(__AVX__)

@@ -82,9 +82,13 @@ void relax_springs(WorldState& s, float dt) {
   const Springs& old = s.springs;
   Springs& next = s.springs_scratch;
   const size_t ids = s.next_id;
-  next.count.assign(ids, 0);
+  next.count.resize(ids);
   next.begin.resize(ids);
   next.block.resize(ids);
+  // Ids of no particle keep empty rows; cleared in parallel, as is all else here.
+  s.threads_pool().parallel_for(0, ids, 65536, [&](size_t begin, size_t end) {
+    std::fill(next.count.begin() + begin, next.count.begin() + end, 0u);
+  });
   const std::vector<int> cut = row_chunks(g);
   const size_t chunks = cut.size() - 1;
   next.blocks.resize(chunks);
@@ -146,59 +150,79 @@ void relax_springs(WorldState& s, float dt) {
           const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
           const uint32_t above_end = g.row_begin(cy + 2);
 
-          // Existing springs: plastic flow of the rest length, removal, and
-          // the displacement of those kept.
+          // Existing springs, eight at a time: plastic flow of the rest length,
+          // removal, and the displacement of those kept.
           const Springs::Row row = old.row(a);
-          float own_x = 0, own_y = 0;
-          for (uint32_t k = 0; k < row.count; ++k) {
-            const uint32_t j = s.index_of_id[row.partner[k]];
-            if (j == kNoIndex) continue;  // the partner was removed
-            if (j - window < linked.size()) linked[j - window] = 1;
-            const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-            const float r = std::sqrt(dx * dx + dy * dy);
-            float rest = row.rest[k];
+          const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
+          vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
+          for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
+            const vint lane = simd::lane_index(0);
+            const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
+            // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
+            vint partner;
+            std::memcpy(&partner, row.partner + k0, sizeof partner);
+            partner &= in_row;
+            const vint j = simd::gather(s.index_of_id.data(), partner, in_row);
+            // A partner that was removed has no index.
+            const vint present = in_row & (j != simd::splat_int(-1));
+            const vfloat dx = simd::gather(p.x.data(), j, present) - xi;
+            const vfloat dy = simd::gather(p.y.data(), j, present) - yi;
+            const vfloat r = simd::sqrt(dx * dx + dy * dy);
+            vfloat rest = simd::load(row.rest + k0);
+            vint kept = present;
             if (plastic) {
               // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
-              const float stretched = rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
-              const float compressed =
+              const vfloat stretched =
+                  rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
+              const vfloat compressed =
                   rest - dt * alpha_compress * (rest - yield_compress * rest - r);
-              rest = r > rest + yield_stretch * rest    ? stretched
-                     : r < rest - yield_compress * rest ? compressed
-                                                        : rest;
-              if (rest > h) continue;  // Alg. 4 lines 13-14
-            } else if (tear_ratio > 0 && r > tear_ratio * rest) {
-              continue;  // an elastic spring torn apart
+              rest = simd::select(r > rest + yield_stretch * rest, stretched,
+                                  simd::select(r < rest - yield_compress * rest, compressed, rest));
+              kept &= rest <= simd::splat(h);  // Alg. 4 lines 13-14
+            } else if (tear_ratio > 0) {
+              kept &= ~(r > tear_ratio * rest);  // an elastic spring torn apart
             }
-            out.partner.push_back(row.partner[k]);
-            out.rest.push_back(rest);
             // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
             // x_i -= D/2, x_j += D/2
-            float ux, uy;
-            if (r > 1e-6f * h) {
-              const float inv_r = 1.0f / r;
-              ux = dx * inv_r;
-              uy = dy * inv_r;
-            } else {
-              const Vec2 d = coincident_direction(a, row.partner[k]);
-              ux = d.x;
-              uy = d.y;
+            const vfloat inv_r = 1.0f / simd::max(r, simd::splat(1e-6f * h));
+            vfloat ux = dx * inv_r, uy = dy * inv_r;
+            const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
+            uint32_t bits = simd::mask_bits(present);
+            const uint32_t kept_bits = simd::mask_bits(kept);
+            if (simd::any(kept & (r <= simd::splat(1e-6f * h)))) {
+              // Rare: particles on top of each other get a fixed pair direction.
+              for (int l = 0; l < simd::kLanes; ++l) {
+                if (!kept[l] || r[l] > 1e-6f * h) continue;
+                const Vec2 u = coincident_direction(a, static_cast<uint32_t>(partner[l]));
+                ux[l] = u.x;
+                uy[l] = u.y;
+              }
             }
-            const float d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
-            const float half_x = 0.5f * d * ux, half_y = 0.5f * d * uy;
+            const vfloat half_x = simd::select(kept, 0.5f * d * ux, simd::splat(0.0f));
+            const vfloat half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
             own_x -= half_x;
             own_y -= half_y;
-            // The partner's accumulator by its row: below, same, above. An
-            // index rather than branches: the three are about equally likely.
-            if (j >= below_begin && j < above_end) {
-              const int rows_up = (j >= row_b) + (j >= row_e);
-              acc_x[rows_up][j] += half_x;
-              acc_y[rows_up][j] += half_y;
-            } else {
-              far[c].push_back({j, half_x, half_y});
+            while (bits) {
+              const int l = __builtin_ctz(bits);
+              bits &= bits - 1;
+              const uint32_t jl = static_cast<uint32_t>(j[l]);
+              if (jl - window < linked.size()) linked[jl - window] = 1;
+              if (!(kept_bits >> l & 1u)) continue;
+              out.partner.push_back(static_cast<uint32_t>(partner[l]));
+              out.rest.push_back(rest[l]);
+              // The partner's accumulator by its row: below, same, above. An
+              // index rather than branches: the three are about equally likely.
+              if (jl >= below_begin && jl < above_end) {
+                const int rows_up = (jl >= row_b) + (jl >= row_e);
+                acc_x[rows_up][jl] += half_x[l];
+                acc_y[rows_up][jl] += half_y[l];
+              } else {
+                far[c].push_back({jl, half_x[l], half_y[l]});
+              }
             }
           }
-          acc_x[1][i] += own_x;
-          acc_y[1][i] += own_y;
+          acc_x[1][i] += simd::sum(own_x);
+          acc_y[1][i] += simd::sum(own_y);
 
           // New springs with rest length r_ij (Alg. 4 line 5): plastic materials
           // with every neighbour, elastic ones only when one of the pair is
@@ -219,13 +243,17 @@ void relax_springs(WorldState& s, float dt) {
         }
       }
       chunk_total[c] = out.partner.size();
+      out.partner.resize(out.partner.size() + Springs::kPadding, 0);
+      out.rest.resize(out.rest.size() + Springs::kPadding, 0.0f);
     }
   });
   next.total = 0;
   for (size_t total : chunk_total)
     next.total += total;
   std::swap(s.springs, next);
-  std::fill(s.p.newborn.begin(), s.p.newborn.end(), 0);
+  s.threads_pool().parallel_for(0, n, 65536, [&](size_t begin, size_t end) {
+    std::fill(s.p.newborn.begin() + begin, s.p.newborn.begin() + end, 0);
+  });
 
   s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {

@@ -333,8 +333,13 @@ void World::save(std::ostream& out) const {
   Writer w;
   detail::WorldState& s = *state_;
   detail::extend_spring_rows(s);  // rows for particles added since the last substep
-  s.springs.compact();            // the canonical layout; the rows are unchanged
+  // The springs in the canonical layout, without the padding after the rows
+  // (it is put back after): the rows themselves are unchanged.
+  s.springs.compact();
+  s.springs.blocks[0].partner.resize(s.springs.total);
+  s.springs.blocks[0].rest.resize(s.springs.total);
   serialize(w, s);
+  s.springs.index_compact();
   const std::string& payload = w.data();
   const uint32_t version = kVersion;
   const uint64_t size = payload.size();
