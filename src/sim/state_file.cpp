@@ -380,8 +380,8 @@ World World::load(std::istream& in) {
   if (!r.at_end()) throw StateFileError("damaged state file (trailing bytes)");
   check_consistency(s);
   s.springs.index_compact();
-  detail::extend_spring_rows(s);
   detail::rebuild_derived(s);
+  detail::extend_spring_rows(s);
   detail::rebuild_id_index(s);
   world.set_threads(0);
   return world;

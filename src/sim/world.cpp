@@ -171,18 +171,19 @@ float lattice_sum_linear(const WorldState& s) {
 }
 
 void extend_spring_rows(WorldState& s) {
-  s.springs.extend(s.next_id);
+  // Per-id rows only where a material has springs (a world of water pays nothing).
+  if (s.any_springs) s.springs.extend(s.next_id);
 }
 
 void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
   // A removed particle's own row goes now; springs that other rows hold to it
   // go at the next adjustment, which finds no index for it.
   Springs& sp = s.springs;
-  sp.extend(s.next_id);
   for (size_t i = 0; i < s.n(); ++i) {
-    if (keep[i]) continue;
-    sp.total -= sp.count[s.p.id[i]];
-    sp.count[s.p.id[i]] = 0;
+    const uint32_t id = s.p.id[i];
+    if (keep[i] || id >= sp.count.size()) continue;
+    sp.total -= sp.count[id];
+    sp.count[id] = 0;
   }
   s.p.compact(keep);
 }
@@ -318,8 +319,8 @@ World::World(const WorldConfig& config) : World() {
                   static_cast<uint16_t>(q.material), s.next_id++,
                   std::numeric_limits<float>::infinity());
   s.springs = {};
-  s.springs.extend(s.next_id);
   detail::rebuild_derived(s);
+  detail::extend_spring_rows(s);
   // A body displaces the fluid it is placed in.
   for (size_t k = 0; k < s.bodies.size(); ++k)
     detail::remove_particles_inside_body(s, k);
