@@ -42,8 +42,11 @@ class NeighbourGrid {
   // at and below, the columns from h to the left to h to the right.
   template <class Fn>
   void for_each_neighbour_range(uint32_t cell, Fn&& fn) const {
-    const int cx = static_cast<int>(cell) % nx_;
-    const int cy = static_cast<int>(cell) / nx_;
+    for_each_neighbour_range(static_cast<int>(cell) % nx_, static_cast<int>(cell) / nx_, fn);
+  }
+  // The same for the cell in column cx of row cy (no division).
+  template <class Fn>
+  void for_each_neighbour_range(int cx, int cy, Fn&& fn) const {
     const int x0 = std::max(cx - kColumnsPerCell, 0);
     const int x1 = std::min(cx + kColumnsPerCell, nx_ - 1);
     for (int row = std::max(cy - 1, 0); row <= std::min(cy + 1, ny_ - 1); ++row) {

@@ -35,19 +35,26 @@ constexpr size_t kBlock = 2048;
 using simd::vfloat;
 using simd::vint;
 
+// The candidate ranges of a cell's particles (NeighbourGrid::for_each_neighbour_range).
+struct CandidateRanges {
+  uint32_t begin[3], end[3];
+  int count = 0;
+};
+
 // Calls fn(j, r2) for every particle j within h of particle i that has i's
 // material and a higher id: the pairs whose spring i would own. The distance
 // test runs eight candidates at a time; the few within h go one by one.
 template <class Fn>
 void for_each_owned_neighbour(const WorldState& s, const float* x, const float* y, uint32_t i,
-                              float h2, Fn&& fn) {
+                              const CandidateRanges& ranges, float h2, Fn&& fn) {
   const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]), h2v = simd::splat(h2);
   const uint32_t* id = s.p.id.data();
   const size_t n = s.n();
   const uint32_t id_i = id[i];
   const vint own_id = simd::splat_int(static_cast<int32_t>(id_i));  // ids are below 2^31
   const uint16_t mat_i = s.p.material[i];
-  for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+  for (int range = 0; range < ranges.count; ++range) {
+    const uint32_t b = ranges.begin[range], e = ranges.end[range];
     for (uint32_t j0 = b; j0 < e; j0 += simd::kLanes) {
       const vfloat dx = simd::load(x + j0) - xi, dy = simd::load(y + j0) - yi;
       const vfloat r2 = dx * dx + dy * dy;
@@ -69,7 +76,7 @@ void for_each_owned_neighbour(const WorldState& s, const float* x, const float* 
         fn(j, r2[k]);
       }
     }
-  });
+  }
 }
 
 }  // namespace
@@ -131,115 +138,125 @@ void relax_springs(WorldState& s, float dt) {
       const uint32_t window = g.row_begin(std::max(cut[c] - 1, 0));
       linked.assign(g.row_begin(cut[c + 1] + 1) - window, 0);
       for (int cy = cut[c]; cy < cut[c + 1]; ++cy) {
-        for (uint32_t i = g.row_begin(cy); i < g.row_begin(cy + 1); ++i) {
-          const uint32_t a = p.id[i];
-          const size_t row_start = out.partner.size();
-          next.block[a] = static_cast<uint32_t>(c);
-          next.begin[a] = static_cast<uint32_t>(row_start);
-          const MaterialConstants& m = s.mc[p.material[i]];
-          if (m.springs == SpringMode::kNone) continue;
-          const bool plastic = m.springs == SpringMode::kPlastic;
-          // Local copies: the stores below could alias the table, and the
-          // compiler would reload them for every spring.
-          const float yield_stretch = m.yield_stretch, yield_compress = m.yield_compress;
-          const float alpha_stretch = m.alpha_stretch, alpha_compress = m.alpha_compress;
-          const float tear_ratio = m.tear_ratio, k_spring = m.k_spring;
-          // The rows below, at and above i's, as index ranges: a partner's row
-          // by comparisons rather than an integer division per spring.
-          const uint32_t below_begin = g.row_begin(std::max(cy - 1, 0));
-          const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
-          const uint32_t above_end = g.row_begin(cy + 2);
-
-          // Existing springs, eight at a time: plastic flow of the rest length,
-          // removal, and the displacement of those kept.
-          const Springs::Row row = old.row(a);
-          const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
-          vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
-          for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
-            const vint lane = simd::lane_index(0);
-            const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
-            // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
-            vint partner;
-            std::memcpy(&partner, row.partner + k0, sizeof partner);
-            partner &= in_row;
-            const vint j = simd::gather(s.index_of_id.data(), partner, in_row);
-            // A partner that was removed has no index.
-            const vint present = in_row & (j != simd::splat_int(-1));
-            const vfloat dx = simd::gather(p.x.data(), j, present) - xi;
-            const vfloat dy = simd::gather(p.y.data(), j, present) - yi;
-            const vfloat r = simd::sqrt(dx * dx + dy * dy);
-            vfloat rest = simd::load(row.rest + k0);
-            vint kept = present;
-            if (plastic) {
-              // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
-              const vfloat stretched =
-                  rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
-              const vfloat compressed =
-                  rest - dt * alpha_compress * (rest - yield_compress * rest - r);
-              rest = simd::select(r > rest + yield_stretch * rest, stretched,
-                                  simd::select(r < rest - yield_compress * rest, compressed, rest));
-              kept &= rest <= simd::splat(h);  // Alg. 4 lines 13-14
-            } else if (tear_ratio > 0) {
-              kept &= ~(r > tear_ratio * rest);  // an elastic spring torn apart
-            }
-            // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
-            // x_i -= D/2, x_j += D/2
-            const vfloat inv_r = 1.0f / simd::max(r, simd::splat(1e-6f * h));
-            vfloat ux = dx * inv_r, uy = dy * inv_r;
-            const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
-            uint32_t bits = simd::mask_bits(present);
-            const uint32_t kept_bits = simd::mask_bits(kept);
-            if (simd::any(kept & (r <= simd::splat(1e-6f * h)))) {
-              // Rare: particles on top of each other get a fixed pair direction.
-              for (int l = 0; l < simd::kLanes; ++l) {
-                if (!kept[l] || r[l] > 1e-6f * h) continue;
-                const Vec2 u = coincident_direction(a, static_cast<uint32_t>(partner[l]));
-                ux[l] = u.x;
-                uy[l] = u.y;
-              }
-            }
-            const vfloat half_x = simd::select(kept, 0.5f * d * ux, simd::splat(0.0f));
-            const vfloat half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
-            own_x -= half_x;
-            own_y -= half_y;
-            while (bits) {
-              const int l = __builtin_ctz(bits);
-              bits &= bits - 1;
-              const uint32_t jl = static_cast<uint32_t>(j[l]);
-              if (jl - window < linked.size()) linked[jl - window] = 1;
-              if (!(kept_bits >> l & 1u)) continue;
-              out.partner.push_back(static_cast<uint32_t>(partner[l]));
-              out.rest.push_back(rest[l]);
-              // The partner's accumulator by its row: below, same, above. An
-              // index rather than branches: the three are about equally likely.
-              if (jl >= below_begin && jl < above_end) {
-                const int rows_up = (jl >= row_b) + (jl >= row_e);
-                acc_x[rows_up][jl] += half_x[l];
-                acc_y[rows_up][jl] += half_y[l];
-              } else {
-                far[c].push_back({jl, half_x[l], half_y[l]});
-              }
-            }
-          }
-          acc_x[1][i] += simd::sum(own_x);
-          acc_y[1][i] += simd::sum(own_y);
-
-          // New springs with rest length r_ij (Alg. 4 line 5): plastic materials
-          // with every neighbour, elastic ones only when one of the pair is
-          // newborn (5.1). A pair linked at the start of the substep is not
-          // linked again, even if its spring was just removed. L = r: a new
-          // spring moves nothing this substep.
-          for_each_owned_neighbour(s, x, y, i, h2, [&](uint32_t j, float r2) {
-            if (linked[j - window]) return;
-            if (!plastic && !p.newborn[i] && !p.newborn[j]) return;
-            out.partner.push_back(p.id[j]);
-            out.rest.push_back(std::sqrt(r2));
+        for (int cx = 0; cx < g.nx(); ++cx) {
+          const uint32_t cell = static_cast<uint32_t>(cy * g.nx() + cx);
+          if (g.cell_begin(cell) == g.cell_end(cell)) continue;
+          CandidateRanges ranges;
+          g.for_each_neighbour_range(cx, cy, [&](uint32_t b, uint32_t e) {
+            ranges.begin[ranges.count] = b;
+            ranges.end[ranges.count++] = e;
           });
-          for (uint32_t k = 0; k < row.count; ++k) {
-            const uint32_t j = s.index_of_id[row.partner[k]];
-            if (j != kNoIndex && j - window < linked.size()) linked[j - window] = 0;
+          for (uint32_t i = g.cell_begin(cell); i < g.cell_end(cell); ++i) {
+            const uint32_t a = p.id[i];
+            const size_t row_start = out.partner.size();
+            next.block[a] = static_cast<uint32_t>(c);
+            next.begin[a] = static_cast<uint32_t>(row_start);
+            const MaterialConstants& m = s.mc[p.material[i]];
+            if (m.springs == SpringMode::kNone) continue;
+            const bool plastic = m.springs == SpringMode::kPlastic;
+            // Local copies: the stores below could alias the table, and the
+            // compiler would reload them for every spring.
+            const float yield_stretch = m.yield_stretch, yield_compress = m.yield_compress;
+            const float alpha_stretch = m.alpha_stretch, alpha_compress = m.alpha_compress;
+            const float tear_ratio = m.tear_ratio, k_spring = m.k_spring;
+            // The rows below, at and above i's, as index ranges: a partner's row
+            // by comparisons rather than an integer division per spring.
+            const uint32_t below_begin = g.row_begin(std::max(cy - 1, 0));
+            const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
+            const uint32_t above_end = g.row_begin(cy + 2);
+
+            // Existing springs, eight at a time: plastic flow of the rest length,
+            // removal, and the displacement of those kept.
+            const Springs::Row row = old.row(a);
+            const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
+            vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
+            for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
+              const vint lane = simd::lane_index(0);
+              const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
+              // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
+              vint partner;
+              std::memcpy(&partner, row.partner + k0, sizeof partner);
+              partner &= in_row;
+              const vint j = simd::gather(s.index_of_id.data(), partner, in_row);
+              // A partner that was removed has no index.
+              const vint present = in_row & (j != simd::splat_int(-1));
+              const vfloat dx = simd::gather(p.x.data(), j, present) - xi;
+              const vfloat dy = simd::gather(p.y.data(), j, present) - yi;
+              const vfloat r = simd::sqrt(dx * dx + dy * dy);
+              vfloat rest = simd::load(row.rest + k0);
+              vint kept = present;
+              if (plastic) {
+                // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
+                const vfloat stretched =
+                    rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
+                const vfloat compressed =
+                    rest - dt * alpha_compress * (rest - yield_compress * rest - r);
+                rest =
+                    simd::select(r > rest + yield_stretch * rest, stretched,
+                                 simd::select(r < rest - yield_compress * rest, compressed, rest));
+                kept &= rest <= simd::splat(h);  // Alg. 4 lines 13-14
+              } else if (tear_ratio > 0) {
+                kept &= ~(r > tear_ratio * rest);  // an elastic spring torn apart
+              }
+              // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
+              // x_i -= D/2, x_j += D/2
+              const vfloat inv_r = 1.0f / simd::max(r, simd::splat(1e-6f * h));
+              vfloat ux = dx * inv_r, uy = dy * inv_r;
+              const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
+              uint32_t bits = simd::mask_bits(present);
+              const uint32_t kept_bits = simd::mask_bits(kept);
+              if (simd::any(kept & (r <= simd::splat(1e-6f * h)))) {
+                // Rare: particles on top of each other get a fixed pair direction.
+                for (int l = 0; l < simd::kLanes; ++l) {
+                  if (!kept[l] || r[l] > 1e-6f * h) continue;
+                  const Vec2 u = coincident_direction(a, static_cast<uint32_t>(partner[l]));
+                  ux[l] = u.x;
+                  uy[l] = u.y;
+                }
+              }
+              const vfloat half_x = simd::select(kept, 0.5f * d * ux, simd::splat(0.0f));
+              const vfloat half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
+              own_x -= half_x;
+              own_y -= half_y;
+              while (bits) {
+                const int l = __builtin_ctz(bits);
+                bits &= bits - 1;
+                const uint32_t jl = static_cast<uint32_t>(j[l]);
+                if (jl - window < linked.size()) linked[jl - window] = 1;
+                if (!(kept_bits >> l & 1u)) continue;
+                out.partner.push_back(static_cast<uint32_t>(partner[l]));
+                out.rest.push_back(rest[l]);
+                // The partner's accumulator by its row: below, same, above. An
+                // index rather than branches: the three are about equally likely.
+                if (jl >= below_begin && jl < above_end) {
+                  const int rows_up = (jl >= row_b) + (jl >= row_e);
+                  acc_x[rows_up][jl] += half_x[l];
+                  acc_y[rows_up][jl] += half_y[l];
+                } else {
+                  far[c].push_back({jl, half_x[l], half_y[l]});
+                }
+              }
+            }
+            acc_x[1][i] += simd::sum(own_x);
+            acc_y[1][i] += simd::sum(own_y);
+
+            // New springs with rest length r_ij (Alg. 4 line 5): plastic materials
+            // with every neighbour, elastic ones only when one of the pair is
+            // newborn (5.1). A pair linked at the start of the substep is not
+            // linked again, even if its spring was just removed. L = r: a new
+            // spring moves nothing this substep.
+            for_each_owned_neighbour(s, x, y, i, ranges, h2, [&](uint32_t j, float r2) {
+              if (linked[j - window]) return;
+              if (!plastic && !p.newborn[i] && !p.newborn[j]) return;
+              out.partner.push_back(p.id[j]);
+              out.rest.push_back(std::sqrt(r2));
+            });
+            for (uint32_t k = 0; k < row.count; ++k) {
+              const uint32_t j = s.index_of_id[row.partner[k]];
+              if (j != kNoIndex && j - window < linked.size()) linked[j - window] = 0;
+            }
+            next.count[a] = static_cast<uint32_t>(out.partner.size() - row_start);
           }
-          next.count[a] = static_cast<uint32_t>(out.partner.size() - row_start);
         }
       }
       chunk_total[c] = out.partner.size();
