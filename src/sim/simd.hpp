@@ -74,6 +74,10 @@ inline vfloat max(vfloat a, vfloat b) {
   return a > b ? a : b;
 }
 
+inline vfloat min(vfloat a, vfloat b) {
+  return a < b ? a : b;
+}
+
 // The lanes' sum, always in the same order:
 // ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)), as three shuffles and adds
 // (lane by lane it was seven extracts and a chain of scalar adds).

@@ -41,38 +41,58 @@ struct CandidateRanges {
   int count = 0;
 };
 
-// Calls fn(j, r2) for every particle j within h of particle i that has i's
-// material and a higher id: the pairs whose spring i would own. The distance
-// test runs eight candidates at a time; the few within h go one by one.
+// Calls fn(j, r2) for every particle j within h of particle i with which i
+// makes a new spring: same material, a higher id (i would own it), no spring
+// between them yet (linked[j - window] == 0), and, if newborn_only, j newborn. All
+// of it is tested eight candidates at a time: in a settled plastic material
+// nearly every neighbour is linked already, and tested one by one the few new
+// ones cost a branch on every neighbour.
 template <class Fn>
-void for_each_owned_neighbour(const WorldState& s, const float* x, const float* y, uint32_t i,
-                              const CandidateRanges& ranges, float h2, Fn&& fn) {
+void for_each_new_partner(const WorldState& s, const float* x, const float* y, uint32_t i,
+                          const CandidateRanges& ranges, float h2, const uint8_t* linked,
+                          uint32_t window, bool newborn_only, Fn&& fn) {
+  using vu16 = uint16_t __attribute__((vector_size(16)));
+  using vu8 = uint8_t __attribute__((vector_size(8)));
   const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]), h2v = simd::splat(h2);
   const uint32_t* id = s.p.id.data();
+  const uint16_t* material = s.p.material.data();
+  const uint8_t* newborn = s.p.newborn.data();
   const size_t n = s.n();
   const uint32_t id_i = id[i];
   const vint own_id = simd::splat_int(static_cast<int32_t>(id_i));  // ids are below 2^31
-  const uint16_t mat_i = s.p.material[i];
+  const uint16_t mat_i = material[i];
+  const vint own_material = simd::splat_int(mat_i), zero = simd::splat_int(0);
   for (int range = 0; range < ranges.count; ++range) {
     const uint32_t b = ranges.begin[range], e = ranges.end[range];
     for (uint32_t j0 = b; j0 < e; j0 += simd::kLanes) {
       const vfloat dx = simd::load(x + j0) - xi, dy = simd::load(y + j0) - yi;
       const vfloat r2 = dx * dx + dy * dy;
-      vint near = r2 < h2v;
-      if (j0 + simd::kLanes <= n) {
-        // The owner test too, on eight ids at once: which end owns is a coin
-        // toss, and as a branch it was mispredicted half the time.
+      vint make = r2 < h2v;
+      const bool whole = j0 + simd::kLanes <= n;
+      if (whole) {
         vint partner_id;
+        vu16 partner_material;
+        vu8 partner_linked, partner_newborn;
         std::memcpy(&partner_id, id + j0, sizeof partner_id);
-        near &= partner_id > own_id;
+        std::memcpy(&partner_material, material + j0, sizeof partner_material);
+        std::memcpy(&partner_linked, linked + (j0 - window), sizeof partner_linked);
+        make &= (partner_id > own_id) &
+                (__builtin_convertvector(partner_material, vint) == own_material) &
+                (__builtin_convertvector(partner_linked, vint) == zero);
+        if (newborn_only) {
+          std::memcpy(&partner_newborn, newborn + j0, sizeof partner_newborn);
+          make &= __builtin_convertvector(partner_newborn, vint) != zero;
+        }
       }
-      uint32_t bits = simd::mask_bits(near);
+      uint32_t bits = simd::mask_bits(make);
       if (e - j0 < static_cast<uint32_t>(simd::kLanes)) bits &= (1u << (e - j0)) - 1;
       while (bits) {
         const int k = __builtin_ctz(bits);
         bits &= bits - 1;
         const uint32_t j = j0 + k;
-        if (id[j] <= id_i || s.p.material[j] != mat_i) continue;
+        if (!whole && (id[j] <= id_i || material[j] != mat_i || linked[j - window] ||
+                       (newborn_only && !newborn[j])))
+          continue;
         fn(j, r2[k]);
       }
     }
@@ -127,7 +147,8 @@ void relax_springs(WorldState& s, float dt) {
   std::vector<std::vector<FarTerm>> far(chunks);
 
   s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
-    std::vector<uint8_t> linked;  // per particle of the window, see below
+    std::vector<uint8_t> linked;   // per particle of the window, see below
+    std::vector<uint32_t> marked;  // the particles marked in it
     for (size_t c = first_chunk; c < end_chunk; ++c) {
       Springs::Block& out = next.blocks[c];
       out.partner.clear();
@@ -136,7 +157,7 @@ void relax_springs(WorldState& s, float dt) {
       // next to them: the window where a particle's linked partners are marked
       // while its neighbours are searched for new ones.
       const uint32_t window = g.row_begin(std::max(cut[c] - 1, 0));
-      linked.assign(g.row_begin(cut[c + 1] + 1) - window, 0);
+      linked.assign(g.row_begin(cut[c + 1] + 1) - window + simd::kLanes, 0);  // + eight-wide loads
       for (int cy = cut[c]; cy < cut[c + 1]; ++cy) {
         for (int cx = 0; cx < g.nx(); ++cx) {
           const uint32_t cell = static_cast<uint32_t>(cy * g.nx() + cx);
@@ -222,7 +243,10 @@ void relax_springs(WorldState& s, float dt) {
                 const int l = __builtin_ctz(bits);
                 bits &= bits - 1;
                 const uint32_t jl = static_cast<uint32_t>(j[l]);
-                if (jl - window < linked.size()) linked[jl - window] = 1;
+                if (jl - window < linked.size()) {
+                  linked[jl - window] = 1;
+                  marked.push_back(jl);
+                }
                 if (!(kept_bits >> l & 1u)) continue;
                 out.partner.push_back(static_cast<uint32_t>(partner[l]));
                 out.rest.push_back(rest[l]);
@@ -245,16 +269,15 @@ void relax_springs(WorldState& s, float dt) {
             // newborn (5.1). A pair linked at the start of the substep is not
             // linked again, even if its spring was just removed. L = r: a new
             // spring moves nothing this substep.
-            for_each_owned_neighbour(s, x, y, i, ranges, h2, [&](uint32_t j, float r2) {
-              if (linked[j - window]) return;
-              if (!plastic && !p.newborn[i] && !p.newborn[j]) return;
-              out.partner.push_back(p.id[j]);
-              out.rest.push_back(std::sqrt(r2));
-            });
-            for (uint32_t k = 0; k < row.count; ++k) {
-              const uint32_t j = s.index_of_id[row.partner[k]];
-              if (j != kNoIndex && j - window < linked.size()) linked[j - window] = 0;
-            }
+            const bool newborn_only = !plastic && !p.newborn[i];
+            for_each_new_partner(s, x, y, i, ranges, h2, linked.data(), window, newborn_only,
+                                 [&](uint32_t j, float r2) {
+                                   out.partner.push_back(p.id[j]);
+                                   out.rest.push_back(std::sqrt(r2));
+                                 });
+            for (const uint32_t j : marked)
+              linked[j - window] = 0;
+            marked.clear();
             next.count[a] = static_cast<uint32_t>(out.partner.size() - row_start);
           }
         }

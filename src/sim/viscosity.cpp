@@ -169,7 +169,7 @@ void viscosity_impulses(WorldState& s, float dt) {
     });
     s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i)
-        damping[i] += below_x[i];
+        damping[i] = 1.0f / std::max(1.0f, damping[i] + below_x[i]);  // now 1 / max(1, F_i)
     });
   }
 
@@ -184,7 +184,7 @@ void viscosity_impulses(WorldState& s, float dt) {
         const size_t mi = mat[i];
         const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
                      vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
-        const vfloat damping_i = simd::splat(may_overshoot ? damping[i] : 0.0f);
+        const vfloat limit_i = simd::splat(may_overshoot ? damping[i] : 1.0f);
         return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
           const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
           const vfloat r2 = dx * dx + dy * dy;
@@ -200,7 +200,9 @@ void viscosity_impulses(WorldState& s, float dt) {
           pair_params(one_material_flag, mi, j, valid, &sigma, &beta);
           vfloat scale = one;
           if constexpr (kMayOvershoot)
-            scale = one / simd::max(one, simd::max(damping_i, simd::load(damping + j)));
+            // 1 / max(1, F_i, F_j) as min(1 / max(1, F_i), 1 / max(1, F_j)): the
+            // same float (1/x is correctly rounded and decreasing), without a division.
+            scale = simd::min(limit_i, simd::load(damping + j));
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
           const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
           // line 9, mass-aware; half each for equal masses (the paper's I/2)
