@@ -126,7 +126,6 @@ void relaxation_displacements(WorldState& s, float dt) {
   // Pass 2: the displacements, each pair once.
   const float coincident = 1e-6f * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
-  const vfloat half = simd::splat(0.5f);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
   const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {below_x, below_y}};
   with_flag(one_material, [&](auto one_material_flag) {
@@ -164,12 +163,8 @@ void relaxation_displacements(WorldState& s, float dt) {
           }
         }
         // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
-        vfloat share_i = d * half, share_j = share_i;
-        if constexpr (!kOneMaterial) {
-          const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
-          share_i = d * mass_j * inv_total;
-          share_j = d * mass_i * inv_total;
-        }
+        vfloat share_i, share_j;
+        mass_shares<kOneMaterial>(d, mass_i, pmass, j, &share_i, &share_j);
         to_i[0] = -share_i * ux;
         to_i[1] = -share_i * uy;
         to_j[0] = share_j * ux;

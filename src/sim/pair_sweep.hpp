@@ -77,6 +77,21 @@ inline std::vector<int> row_chunks(const NeighbourGrid& g, uint32_t particles = 
   return cut;
 }
 
+// A pair term t split between the pair's particles in inverse proportion to
+// mass (MODEL.md section 4): t m_j / (m_i + m_j) for i and t m_i / (m_i + m_j)
+// for j; half each, as in the paper, for one material. pmass is padded.
+template <bool kOneMaterial>
+inline void mass_shares(simd::vfloat t, simd::vfloat mass_i, const float* pmass, uint32_t j,
+                        simd::vfloat* share_i, simd::vfloat* share_j) {
+  if constexpr (kOneMaterial) {
+    *share_i = *share_j = t * 0.5f;
+  } else {
+    const simd::vfloat mass_j = simd::load(pmass + j), inv_total = 1.0f / (mass_i + mass_j);
+    *share_i = t * mass_j * inv_total;
+    *share_j = t * mass_i * inv_total;
+  }
+}
+
 template <int K>
 struct PairSums {
   float* row[K];    // n entries each
@@ -129,7 +144,7 @@ void sweep_pairs_once(const WorldState& s, const PairSums<K>& sums, MakePair&& m
   const NeighbourGrid& g = s.grid;
   const size_t n = s.n();
   if (n == 0) return;
-  const int nx = g.nx(), ny = g.ny();
+  const int nx = g.nx();
   const std::vector<int> cut = row_chunks(g);
   s.pool->parallel_for(
       0, cut.size() - 1, 1, [&](size_t first_chunk, size_t end_chunk) __attribute__((flatten)) {

@@ -112,7 +112,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   const float* pmass = s.pad_mass.data();
   const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);
-  const vfloat tiny = simd::splat(1e-12f), half = simd::splat(0.5f);
+  const vfloat tiny = simd::splat(1e-12f);
   // The pair's sigma and beta for eight candidates.
   // One material: the same sigma and beta for every pair, loaded once (in the
   // loop, the compiler cannot prove the table unchanged and reloads it).
@@ -157,13 +157,7 @@ void viscosity_impulses(WorldState& s, float dt) {
           vfloat sigma, beta;
           pair_params(one_material_flag, mi, j, valid, &sigma, &beta);
           const vfloat f = dtv * a * (sigma + beta * inward);
-          if constexpr (decltype(one_material_flag)::value) {
-            to_i[0] = to_j[0] = f * half;
-          } else {
-            const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
-            to_i[0] = f * mass_j * inv_total;
-            to_j[0] = f * mass_i * inv_total;
-          }
+          mass_shares<decltype(one_material_flag)::value>(f, mass_i, pmass, j, &to_i[0], &to_j[0]);
         };
       });
     });
@@ -206,12 +200,8 @@ void viscosity_impulses(WorldState& s, float dt) {
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
           const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
           // line 9, mass-aware; half each for equal masses (the paper's I/2)
-          vfloat share_i = impulse * half, share_j = share_i;
-          if constexpr (!kOneMaterial) {
-            const vfloat mass_j = simd::load(pmass + j), inv_total = one / (mass_i + mass_j);
-            share_i = impulse * mass_j * inv_total;
-            share_j = impulse * mass_i * inv_total;
-          }
+          vfloat share_i, share_j;
+          mass_shares<kOneMaterial>(impulse, mass_i, pmass, j, &share_i, &share_j);
           to_i[0] = -share_i * nx;
           to_i[1] = -share_i * ny;
           to_j[0] = share_j * nx;
