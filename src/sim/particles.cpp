@@ -109,32 +109,4 @@ void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch, 
   newborn.swap(scratch.newborn);
 }
 
-void Springs::compact() {
-  Block one;
-  one.partner.reserve(total);
-  one.rest.reserve(total);
-  for (uint32_t a = 0; a < count.size(); ++a) {
-    const Row r = row(a);
-    one.partner.insert(one.partner.end(), r.partner, r.partner + r.count);
-    one.rest.insert(one.rest.end(), r.rest, r.rest + r.count);
-  }
-  blocks.assign(1, std::move(one));
-  index_compact();
-}
-
-void Springs::index_compact() {
-  block.assign(count.size(), 0);
-  begin.resize(count.size());
-  uint32_t at = 0;
-  for (size_t a = 0; a < count.size(); ++a) {
-    begin[a] = at;
-    at += count[a];
-  }
-  total = at;
-  for (Block& b : blocks) {
-    b.partner.resize(total + kPadding, 0);
-    b.rest.resize(total + kPadding, 0.0f);
-  }
-}
-
 }  // namespace ooze::detail

@@ -11,11 +11,12 @@
 // rest length L, and applies D = dt^2 k (1 - L/h)(L - r) to both ends. A new
 // spring has L = r and moves nothing this substep.
 //
-// The pass rebuilds every row from the old one, in parallel over chunks of
-// whole rows of cells; each chunk writes its rows into its own block, so no
-// row is copied twice and no thread waits for another's counts. The two equal
-// and opposite halves of D go to both ends in an order that does not depend
-// on the thread count: as in pair_sweep.hpp, a particle's terms from its own
+// The pass rewrites every row, in parallel over chunks of whole rows of
+// cells, in cell order: a row is read and its new version written by the
+// thread that handles its particle, into pages that rows read earlier in the
+// pass have freed (spring_rows.hpp), so the springs are not held twice. The
+// two equal and opposite halves of D go to both ends in an order that does
+// not depend on the thread count: as in pair_sweep.hpp, a particle's terms from its own
 // row of cells, the row below and the row above go to three accumulators with
 // one writing thread each; the few springs stretched across more rows go to a
 // list applied in order afterwards.
@@ -106,19 +107,10 @@ void relax_springs(WorldState& s, float dt) {
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h, dt2 = dt * dt;
   const Particles& p = s.p;
   const NeighbourGrid& g = s.grid;
-  const Springs& old = s.springs;
-  Springs& next = s.springs_scratch;
-  const size_t ids = s.next_id;
-  next.count.resize(ids);
-  next.begin.resize(ids);
-  next.block.resize(ids);
-  // Ids of no particle keep empty rows; cleared in parallel, as is all else here.
-  s.threads_pool().parallel_for(0, ids, 65536, [&](size_t begin, size_t end) {
-    std::fill(next.count.begin() + begin, next.count.begin() + end, 0u);
-  });
+  Springs& springs = s.springs;
+  springs.extend(s.next_id);
   const std::vector<int> cut = row_chunks(g);
   const size_t chunks = cut.size() - 1;
-  next.blocks.resize(chunks);
   std::vector<size_t> chunk_total(chunks, 0);
   padded_copies(s.threads_pool(), {{&p.x, &s.pad_x, 1e30f}, {&p.y, &s.pad_y, 1e30f}});
   const float* x = s.pad_x.data();
@@ -149,10 +141,9 @@ void relax_springs(WorldState& s, float dt) {
   s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
     std::vector<uint8_t> linked;   // per particle of the window, see below
     std::vector<uint32_t> marked;  // the particles marked in it
+    Springs::Writer writer(springs);
     for (size_t c = first_chunk; c < end_chunk; ++c) {
-      Springs::Block& out = next.blocks[c];
-      out.partner.clear();
-      out.rest.clear();
+      const size_t written_before = writer.written();
       // Every neighbour of the chunk's particles lies in its rows or the rows
       // next to them: the window where a particle's linked partners are marked
       // while its neighbours are searched for new ones.
@@ -163,17 +154,20 @@ void relax_springs(WorldState& s, float dt) {
           const uint32_t cell = static_cast<uint32_t>(cy * g.nx() + cx);
           if (g.cell_begin(cell) == g.cell_end(cell)) continue;
           CandidateRanges ranges;
+          uint32_t candidates = 0;  // at most this many new springs per particle
           g.for_each_neighbour_range(cx, cy, [&](uint32_t b, uint32_t e) {
             ranges.begin[ranges.count] = b;
             ranges.end[ranges.count++] = e;
+            candidates += e - b;
           });
           for (uint32_t i = g.cell_begin(cell); i < g.cell_end(cell); ++i) {
             const uint32_t a = p.id[i];
-            const size_t row_start = out.partner.size();
-            next.block[a] = static_cast<uint32_t>(c);
-            next.begin[a] = static_cast<uint32_t>(row_start);
             const MaterialConstants& m = s.mc[p.material[i]];
-            if (m.springs == SpringMode::kNone) continue;
+            if (m.springs == SpringMode::kNone) {
+              writer.release_old_row(a);  // a material whose springs were switched off
+              writer.close_row(a, 0);
+              continue;
+            }
             const bool plastic = m.springs == SpringMode::kPlastic;
             // Local copies: the stores below could alias the table, and the
             // compiler would reload them for every spring.
@@ -188,7 +182,9 @@ void relax_springs(WorldState& s, float dt) {
 
             // Existing springs, eight at a time: plastic flow of the rest length,
             // removal, and the displacement of those kept.
-            const Springs::Row row = old.row(a);
+            const Springs::Row row = springs.row(a);
+            const Springs::Writer::Slot out = writer.open_row(row.count + candidates);
+            uint32_t out_count = 0;
             const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
             vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
             for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
@@ -248,8 +244,8 @@ void relax_springs(WorldState& s, float dt) {
                   marked.push_back(jl);
                 }
                 if (!(kept_bits >> l & 1u)) continue;
-                out.partner.push_back(static_cast<uint32_t>(partner[l]));
-                out.rest.push_back(rest[l]);
+                out.partner[out_count] = static_cast<uint32_t>(partner[l]);
+                out.rest[out_count++] = rest[l];
                 // The partner's accumulator by its row: below, same, above. An
                 // index rather than branches: the three are about equally likely.
                 if (jl >= below_begin && jl < above_end) {
@@ -272,25 +268,25 @@ void relax_springs(WorldState& s, float dt) {
             const bool newborn_only = !plastic && !p.newborn[i];
             for_each_new_partner(s, x, y, i, ranges, h2, linked.data(), window, newborn_only,
                                  [&](uint32_t j, float r2) {
-                                   out.partner.push_back(p.id[j]);
-                                   out.rest.push_back(std::sqrt(r2));
+                                   out.partner[out_count] = p.id[j];
+                                   out.rest[out_count++] = std::sqrt(r2);
                                  });
             for (const uint32_t j : marked)
               linked[j - window] = 0;
             marked.clear();
-            next.count[a] = static_cast<uint32_t>(out.partner.size() - row_start);
+            // The old row is read: its page may go to the next rows written.
+            writer.release_old_row(a);
+            writer.close_row(a, out_count);
           }
         }
       }
-      chunk_total[c] = out.partner.size();
-      out.partner.resize(out.partner.size() + Springs::kPadding, 0);
-      out.rest.resize(out.rest.size() + Springs::kPadding, 0.0f);
+      chunk_total[c] = writer.written() - written_before;
     }
   });
-  next.total = 0;
-  for (size_t total : chunk_total)
-    next.total += total;
-  std::swap(s.springs, next);
+  size_t total = 0;
+  for (size_t t : chunk_total)
+    total += t;
+  springs.end_pass(total);
   s.threads_pool().parallel_for(0, n, 65536, [&](size_t begin, size_t end) {
     std::fill(s.p.newborn.begin() + begin, s.p.newborn.begin() + end, 0);
   });

@@ -204,8 +204,10 @@ void serialize(A& ar, BodyState& b) {
   ar.scalar(b.angular_velocity);
 }
 
+// Springs are saved in their canonical layout (Springs::Flat), not as they lie
+// in memory: a saved state does not depend on the thread count.
 template <class A>
-void serialize(A& ar, detail::WorldState& s) {
+void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   WorldSettings& set = s.settings;
   ar.scalar(set.width);
   ar.scalar(set.height);
@@ -259,16 +261,14 @@ void serialize(A& ar, detail::WorldState& s) {
   ar.array(p.id);
   ar.array(p.life);
   ar.array(p.newborn);
-  // Springs in the canonical layout (Springs::compact): per id its count, then
-  // all rows in id order.
-  s.springs.blocks.resize(1);
-  ar.array(s.springs.count);
-  ar.array(s.springs.blocks[0].partner);
-  ar.array(s.springs.blocks[0].rest);
+  // Springs: per id its count, then all rows in id order.
+  ar.array(springs.count);
+  ar.array(springs.partner);
+  ar.array(springs.rest);
 }
 
 // Everything a loaded state must satisfy before a World may use it.
-void check_consistency(const detail::WorldState& s) {
+void check_consistency(const detail::WorldState& s, const detail::Springs::Flat& sp) {
   auto need = [](bool ok, const char* what) {
     if (!ok) throw StateFileError(std::string("inconsistent state file: ") + what);
   };
@@ -311,18 +311,15 @@ void check_consistency(const detail::WorldState& s) {
          "body definition");
     need(b.def.shape != BodyDef::Shape::kPolygon || b.def.vertices.size() >= 3, "body polygon");
   }
-  const detail::Springs& sp = s.springs;
   need(sp.count.size() <= s.next_id, "spring rows");
   uint64_t total = 0;
   for (uint32_t c : sp.count)
     total += c;
-  need(sp.blocks.size() == 1 && total == sp.blocks[0].partner.size() &&
-           sp.blocks[0].rest.size() == sp.blocks[0].partner.size(),
-       "spring arrays");
+  need(total == sp.partner.size() && sp.rest.size() == sp.partner.size(), "spring arrays");
   uint64_t at = 0;
   for (uint32_t a = 0; a < sp.count.size(); ++a)
     for (uint32_t k = 0; k < sp.count[a]; ++k, ++at) {
-      const uint32_t partner = sp.blocks[0].partner[at];
+      const uint32_t partner = sp.partner[at];
       need(partner < s.next_id && partner > a, "spring partner id");
     }
 }
@@ -333,13 +330,8 @@ void World::save(std::ostream& out) const {
   Writer w;
   detail::WorldState& s = *state_;
   detail::extend_spring_rows(s);  // rows for particles added since the last substep
-  // The springs in the canonical layout, without the padding after the rows
-  // (it is put back after): the rows themselves are unchanged.
-  s.springs.compact();
-  s.springs.blocks[0].partner.resize(s.springs.total);
-  s.springs.blocks[0].rest.resize(s.springs.total);
-  serialize(w, s);
-  s.springs.index_compact();
+  detail::Springs::Flat springs = s.springs.flatten();
+  serialize(w, s, springs);
   const std::string& payload = w.data();
   const uint32_t version = kVersion;
   const uint64_t size = payload.size();
@@ -376,10 +368,11 @@ World World::load(std::istream& in) {
   World world;
   detail::WorldState& s = world.state();
   Reader r(payload);
-  serialize(r, s);
+  detail::Springs::Flat springs;
+  serialize(r, s, springs);
   if (!r.at_end()) throw StateFileError("damaged state file (trailing bytes)");
-  check_consistency(s);
-  s.springs.index_compact();
+  check_consistency(s, springs);
+  s.springs.assign(springs);
   detail::rebuild_derived(s);
   detail::extend_spring_rows(s);
   detail::rebuild_id_index(s);

@@ -178,13 +178,8 @@ void extend_spring_rows(WorldState& s) {
 void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
   // A removed particle's own row goes now; springs that other rows hold to it
   // go at the next adjustment, which finds no index for it.
-  Springs& sp = s.springs;
-  for (size_t i = 0; i < s.n(); ++i) {
-    const uint32_t id = s.p.id[i];
-    if (keep[i] || id >= sp.count.size()) continue;
-    sp.total -= sp.count[id];
-    sp.count[id] = 0;
-  }
+  for (size_t i = 0; i < s.n(); ++i)
+    if (!keep[i]) s.springs.remove_row(s.p.id[i]);
   s.p.compact(keep);
 }
 
@@ -702,7 +697,7 @@ uint64_t World::state_hash() const {
   f.array(s.p.id);
   f.array(s.p.material);
   // The springs row by row in id order: what they are, not how they are laid out.
-  for (uint32_t a = 0; a < s.springs.count.size(); ++a) {
+  for (uint32_t a = 0; a < s.springs.ids(); ++a) {
     const detail::Springs::Row row = s.springs.row(a);
     if (row.count == 0) continue;
     f.bytes(&a, sizeof a);

@@ -13,6 +13,7 @@
 #include "ooze/thread_pool.hpp"
 #include "ooze/world.hpp"
 #include "particles.hpp"
+#include "spring_rows.hpp"
 
 namespace ooze::detail {
 
@@ -120,7 +121,6 @@ struct WorldState {
   std::vector<uint32_t> order;
   std::vector<uint32_t> index_of_id;  // stable id -> current index, kNoIndex if gone
   Particles scratch;
-  Springs springs_scratch;
   std::vector<float> pressure, pressure_near, dvx, dvy, damping;
   // The pair sweeps' sums from the row below (pair_sweep.hpp), for any pass.
   std::vector<float> pair_below_x, pair_below_y;
