@@ -350,7 +350,7 @@ void BM_GridSort(benchmark::State& state, Workload w) {
   prepare(f, Pass::kSort);
   std::vector<uint32_t> order;
   for (auto _ : state) {
-    s.grid.sort(s.p.x.data(), s.p.y.data(), s.n(), order);
+    s.grid.sort(s.p.x.data(), s.p.y.data(), s.n(), order, s.pool.get());
     benchmark::DoNotOptimize(order.data());
     benchmark::ClobberMemory();
   }

@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "ooze/thread_pool.hpp"
 #include "sim/neighbour_grid.hpp"
 
 namespace {
@@ -89,6 +90,60 @@ TEST(NeighbourGrid, ParticlesOutsideTheDomainAreClampedIntoBorderCells) {
   std::vector<float> x = {-0.01f, 0.0f, 1.005f, 0.99f}, y = {0.5f, 0.5f, 0.5f, 0.5f};
   const Pairs expected = brute_pairs(x, y, 0.05f);
   EXPECT_EQ(grid_pairs(x, y, 1.0f, 1.0f, 0.05f), expected);
+}
+
+// The parallel sort keeps each chunk's counts between sorts and reads them
+// only in the band of cells the chunk used (neighbour_grid.cpp). Sort after
+// sort, with particles moving a little or jumping anywhere and their number
+// changing (so the chunks change), it must stay the stable sort by cell.
+TEST(NeighbourGrid, RepeatedParallelSortsStayTheStableSortByCell) {
+  ooze::ThreadPool pool(2);
+  ooze::detail::NeighbourGrid grid;
+  grid.configure(2.0f, 1.0f, 0.05f);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> ux(0.0f, 2.0f), uy(0.0f, 1.0f), jitter(-0.02f, 0.02f);
+  std::vector<float> x, y;
+  auto resize = [&](size_t n) {
+    while (x.size() < n) {
+      x.push_back(ux(rng));
+      y.push_back(uy(rng) * 0.3f);  // the lower part of the domain, like a pool
+    }
+    x.resize(n);
+    y.resize(n);
+  };
+  const size_t sizes[] = {40000, 40000, 40000, 20000, 60000, 60000, 9000, 30000};
+  std::vector<uint32_t> order;
+  for (int round = 0; round < 8; ++round) {
+    resize(sizes[round]);
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (round % 3 == 2) {
+        x[i] = ux(rng);  // anywhere
+        y[i] = uy(rng);
+      } else {
+        x[i] = std::clamp(x[i] + jitter(rng), 0.0f, 2.0f);
+        y[i] = std::clamp(y[i] + jitter(rng), 0.0f, 1.0f);
+      }
+    }
+    grid.sort(x.data(), y.data(), x.size(), order, &pool);
+    std::vector<uint32_t> expected(x.size());
+    for (uint32_t i = 0; i < expected.size(); ++i)
+      expected[i] = i;
+    std::stable_sort(expected.begin(), expected.end(), [&](uint32_t a, uint32_t b) {
+      return grid.cell_of(x[a], y[a]) < grid.cell_of(x[b], y[b]);
+    });
+    ASSERT_EQ(order, expected) << "round " << round;
+    for (size_t cell = 0; cell < grid.cell_count(); ++cell)
+      for (uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
+        ASSERT_EQ(grid.cell_of(x[order[k]], y[order[k]]), cell) << "round " << round;
+    // The next round starts from the sorted order, as in a substep.
+    std::vector<float> sx(x.size()), sy(y.size());
+    for (size_t k = 0; k < x.size(); ++k) {
+      sx[k] = x[order[k]];
+      sy[k] = y[order[k]];
+    }
+    x.swap(sx);
+    y.swap(sy);
+  }
 }
 
 }  // namespace

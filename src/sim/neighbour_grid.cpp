@@ -15,6 +15,8 @@ void NeighbourGrid::configure(float width, float height, float cell_size) {
   nx_ = std::max(1, static_cast<int>(std::ceil(width * inv_cell_width_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(height * inv_cell_)));
   cell_start_.assign(cell_count() + 1, 0);
+  chunk_offset_.clear();  // new cells: the counts start again from zero
+  band_.clear();
 }
 
 void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<uint32_t>& order,
@@ -23,12 +25,22 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
   // a cell's slots go to the chunks in order; each chunk scatters its own. The
   // result is the stable sort by cell whatever the chunking, so it is the same
   // for any thread count.
+  //
+  // The particles arrive sorted by the last substep's cells, so a chunk's
+  // particles lie in a narrow band of cells. Each chunk's counts are kept zero
+  // outside the band it used last (its dirty range), which is all it clears,
+  // and the prefix sum reads a chunk's counts only inside its band: the work
+  // over cells is about one pass over the cells, not one per chunk (with all
+  // chunks' counts cleared and summed, two threads sorted no faster than one).
   const size_t threads = pool ? static_cast<size_t>(pool->size()) : 1;
   const size_t grain = std::max<size_t>(8192, (n + threads - 1) / std::max<size_t>(1, threads));
   const size_t chunks = std::max<size_t>(1, ThreadPool::chunk_count(0, n, grain));
   const size_t cells = cell_count();
+  if (chunk_offset_.size() != chunks * cells) {
+    chunk_offset_.assign(chunks * cells, 0u);
+    band_.assign(chunks, Band{});
+  }
   unsorted_cell_.resize(n);
-  chunk_offset_.resize(chunks * cells);
   auto each_chunk = [&](auto&& body) {
     if (pool && chunks > 1)
       pool->parallel_for(0, n, grain, [&](size_t b, size_t e) { body(b / grain, b, e); });
@@ -38,13 +50,20 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
   };
   each_chunk([&](size_t c, size_t b, size_t e) {
     uint32_t* count = chunk_offset_.data() + c * cells;
-    std::fill(count, count + cells, 0u);  // each chunk clears its own counts, in parallel
+    Band& band = band_[c];
+    if (band.first <= band.last) std::fill(count + band.first, count + band.last + 1, 0u);
+    uint32_t first = UINT32_MAX, last = 0;
     for (size_t i = b; i < e; ++i) {
       const uint32_t cell = cell_of(x[i], y[i]);
       unsorted_cell_[i] = cell;
       ++count[cell];
+      first = std::min(first, cell);
+      last = std::max(last, cell);
     }
+    band = {first, last};  // empty (first > last) for a chunk without particles
   });
+  for (size_t c = chunks; c < band_.size(); ++c)
+    band_[c] = Band{};
   // The exclusive prefix sum over (cell, chunk), in parallel over blocks of
   // cells: each block's total, a short serial scan of the totals, then each
   // block's offsets. Integer sums, so the same for any split.
@@ -65,7 +84,9 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
     uint32_t total = 0;
     for (size_t c = 0; c < chunks; ++c) {
       const uint32_t* count = chunk_offset_.data() + c * cells;
-      for (size_t cell = cb; cell < ce; ++cell)
+      const size_t from = std::max<size_t>(cb, band_[c].first);
+      const size_t to = std::min<size_t>(ce, static_cast<size_t>(band_[c].last) + 1);
+      for (size_t cell = from; cell < to; ++cell)
         total += count[cell];
     }
     block_total_[k + 1] = total;
@@ -77,6 +98,7 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
     for (size_t cell = cb; cell < ce; ++cell) {
       cell_start_[cell] = running;
       for (size_t c = 0; c < chunks; ++c) {
+        if (cell < band_[c].first || cell > band_[c].last) continue;  // count 0 there
         uint32_t& slot = chunk_offset_[c * cells + cell];
         const uint32_t count = slot;
         slot = running;  // now the chunk's first slot in this cell

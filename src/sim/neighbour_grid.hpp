@@ -97,8 +97,14 @@ class NeighbourGrid {
   std::vector<uint32_t> cell_start_;     // cell_count + 1 offsets into the sorted particles
   std::vector<uint32_t> particle_cell_;  // cell of each sorted particle
   std::vector<uint32_t> unsorted_cell_;  // scratch: cell of each particle before sorting
-  std::vector<uint32_t> chunk_offset_;   // scratch: per chunk and cell, its count, then its slot
-  std::vector<uint32_t> block_total_;    // scratch: particles before each block of cells
+  std::vector<uint32_t> chunk_offset_;   // per chunk and cell, its count, then its slot
+  // The cells [first, last] a chunk's particles fell in at the last sort:
+  // its counts are zero outside them.
+  struct Band {
+    uint32_t first = UINT32_MAX, last = 0;
+  };
+  std::vector<Band> band_;
+  std::vector<uint32_t> block_total_;  // scratch: particles before each block of cells
 };
 
 }  // namespace ooze::detail
