@@ -41,15 +41,25 @@ using simd::vint;
 bool fill_padded_masses(WorldState& s) {
   const size_t n = s.n();
   const uint16_t* mat = s.p.material.data();
-  bool one_material = true;
-  for (size_t i = 1; i < n; ++i)  // no early exit: the compiler vectorises this
-    one_material &= mat[i] == mat[0];
-  if (one_material) return true;  // the passes' one-material path needs no masses
+  // In parallel: two passes a substep call this, and on two threads a serial
+  // scan of the materials was a measurable share of the substep.
+  constexpr size_t kScanGrain = 32768;
+  std::vector<uint8_t> chunk_mixed(ThreadPool::chunk_count(0, n, kScanGrain), 0);
+  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+    bool mixed = false;
+    for (size_t i = begin; i < end; ++i)  // no early exit: the compiler vectorises this
+      mixed |= mat[i] != mat[0];
+    chunk_mixed[begin / kScanGrain] = mixed;
+  });
+  if (std::find(chunk_mixed.begin(), chunk_mixed.end(), 1) == chunk_mixed.end())
+    return true;  // the passes' one-material path needs no masses
   s.pad_mass.resize(n + simd::kLanes);
-  for (size_t i = 0; i < n; ++i)
-    s.pad_mass[i] = s.mc[mat[i]].mass;
+  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      s.pad_mass[i] = s.mc[mat[i]].mass;
+  });
   std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
-  return one_material;
+  return false;
 }
 
 void relaxation_displacements(WorldState& s, float dt) {
@@ -126,6 +136,7 @@ void relaxation_displacements(WorldState& s, float dt) {
   // Pass 2: the displacements, each pair once.
   const float coincident = 1e-6f * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
+  const vfloat half_dt2v = simd::splat(0.5f * dt2);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
   const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {below_x, below_y}};
   with_flag(one_material, [&](auto one_material_flag) {
@@ -143,8 +154,11 @@ void relaxation_displacements(WorldState& s, float dt) {
         const vfloat inv_r = one / simd::max(r, coincident_v);
         const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
         // Alg. 2 line 18, both particles' pressures: D_ij
-        vfloat d = dt2v * ((p_i + simd::load(pressure + j)) * a +
-                           (p_near_i + simd::load(pressure_near + j)) * a * a);
+        // One material: D/2 at once, the 1/2 folded into dt^2 (a power of two,
+        // so the same float as halving D after; a multiplication less per pair).
+        vfloat d = (kOneMaterial ? half_dt2v : dt2v) *
+                   ((p_i + simd::load(pressure + j)) * a +
+                    (p_near_i + simd::load(pressure_near + j)) * a * a);
         vfloat attract = uniform_attraction;
         if constexpr (!kOneMaterial) {
           for (int k = 0; k < simd::kLanes; ++k)
@@ -163,8 +177,8 @@ void relaxation_displacements(WorldState& s, float dt) {
           }
         }
         // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
-        vfloat share_i, share_j;
-        mass_shares<kOneMaterial>(d, mass_i, pmass, j, &share_i, &share_j);
+        vfloat share_i = d, share_j = d;
+        if constexpr (!kOneMaterial) mass_shares<false>(d, mass_i, pmass, j, &share_i, &share_j);
         to_i[0] = -share_i * ux;
         to_i[1] = -share_i * uy;
         to_j[0] = share_j * ux;

@@ -112,6 +112,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   const float* pmass = s.pad_mass.data();
   const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);
+  const vfloat half_dtv = simd::splat(0.5f * dt);
   const vfloat tiny = simd::splat(1e-12f);
   // The pair's sigma and beta for eight candidates.
   // One material: the same sigma and beta for every pair, loaded once (in the
@@ -198,10 +199,14 @@ void viscosity_impulses(WorldState& s, float dt) {
             // same float (1/x is correctly rounded and decreasing), without a division.
             scale = simd::min(limit_i, simd::load(damping + j));
           // Alg. 5 line 8: I = dt (1 - q)(sigma u + beta u^2) r_ij
-          const vfloat impulse = scale * dtv * a * (sigma * u + beta * inward * inward);
+          // One material: I/2 at once, the 1/2 folded into dt (a power of two, so
+          // the same float as halving I after; a multiplication less per pair).
+          const vfloat impulse =
+              scale * (kOneMaterial ? half_dtv : dtv) * a * (sigma * u + beta * inward * inward);
           // line 9, mass-aware; half each for equal masses (the paper's I/2)
-          vfloat share_i, share_j;
-          mass_shares<kOneMaterial>(impulse, mass_i, pmass, j, &share_i, &share_j);
+          vfloat share_i = impulse, share_j = impulse;
+          if constexpr (!kOneMaterial)
+            mass_shares<false>(impulse, mass_i, pmass, j, &share_i, &share_j);
           to_i[0] = -share_i * nx;
           to_i[1] = -share_i * ny;
           to_j[0] = share_j * nx;
