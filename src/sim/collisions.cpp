@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
@@ -123,68 +124,94 @@ void resolve_collisions(WorldState& s, float dt) {
     shape_mu[k] = s.shapes[k].friction >= 0 ? friction_per_substep(s.shapes[k].friction, dt) : -1;
   const float wall_mu =
       set.wall_friction >= 0 ? friction_per_substep(set.wall_friction, dt) : -1.0f;
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      const MaterialConstants& m = s.mc[p.material[i]];
-      const float mu_material = material_mu[p.material[i]];
-      const Vec2 prev{p.px[i], p.py[i]};
-      Vec2 x{p.x[i], p.y[i]};
+  auto resolve = [&](size_t i) {
+    const MaterialConstants& m = s.mc[p.material[i]];
+    const float mu_material = material_mu[p.material[i]];
+    const Vec2 prev{p.px[i], p.py[i]};
+    Vec2 x{p.x[i], p.y[i]};
 
-      for (size_t k = 0; k < s.shapes.size(); ++k) {
-        const ObstacleShape& shape = s.shapes[k];
-        const float mu = shape_mu[k] >= 0 ? shape_mu[k] : mu_material;
-        const float k_stick = shape.stickiness >= 0 ? shape.stickiness : m.stickiness;
-        Vec2 n;
-        float t;
-        const bool hit =
-            shape.is_circle ? ray_circle(shape, prev, x, &t, &n) : ray_box(shape, prev, x, &t, &n);
-        if (hit) {
-          // Entered during this substep: back onto the tangent plane at the entry point.
-          const Vec2 entry = prev + (x - prev) * t;
-          x += n * std::max(0.0f, dot(entry - x, n));
-          apply_collision_impulse(x, prev, n, mu, dt);
-        }
-        float d = obstacle_distance(shape, x, &n);
-        if (d < 0) {
-          if (!hit) apply_collision_impulse(x, prev, n, mu, dt);
-          d = obstacle_distance(shape, x, &n);
-          if (d < 0) x += n * (-d);  // extract (Alg. 6 line 15)
-          d = 0;
-        }
-        apply_stickiness(x, n, d, k_stick, m.stick_distance, dt);
+    for (size_t k = 0; k < s.shapes.size(); ++k) {
+      const ObstacleShape& shape = s.shapes[k];
+      const float mu = shape_mu[k] >= 0 ? shape_mu[k] : mu_material;
+      const float k_stick = shape.stickiness >= 0 ? shape.stickiness : m.stickiness;
+      Vec2 n;
+      float t;
+      const bool hit =
+          shape.is_circle ? ray_circle(shape, prev, x, &t, &n) : ray_box(shape, prev, x, &t, &n);
+      if (hit) {
+        // Entered during this substep: back onto the tangent plane at the entry point.
+        const Vec2 entry = prev + (x - prev) * t;
+        x += n * std::max(0.0f, dot(entry - x, n));
+        apply_collision_impulse(x, prev, n, mu, dt);
       }
-
-      // Domain walls: four half planes.
-      const float mu = wall_mu >= 0 ? wall_mu : mu_material;
-      const float k_stick = set.wall_stickiness >= 0 ? set.wall_stickiness : m.stickiness;
-      if (x.x < lo_x) {
-        apply_collision_impulse(x, prev, {1, 0}, mu, dt);
-        x.x = std::max(x.x, lo_x);
-      } else if (x.x > hi_x) {
-        apply_collision_impulse(x, prev, {-1, 0}, mu, dt);
-        x.x = std::min(x.x, hi_x);
+      float d = obstacle_distance(shape, x, &n);
+      if (d < 0) {
+        if (!hit) apply_collision_impulse(x, prev, n, mu, dt);
+        d = obstacle_distance(shape, x, &n);
+        if (d < 0) x += n * (-d);  // extract (Alg. 6 line 15)
+        d = 0;
       }
-      if (x.y < lo_y) {
-        apply_collision_impulse(x, prev, {0, 1}, mu, dt);
-        x.y = std::max(x.y, lo_y);
-      } else if (x.y > hi_y) {
-        apply_collision_impulse(x, prev, {0, -1}, mu, dt);
-        x.y = std::min(x.y, hi_y);
-      }
-      // The friction step may not push a particle back out of the domain.
-      x.x = std::clamp(x.x, lo_x, hi_x);
-      x.y = std::clamp(x.y, lo_y, hi_y);
-      if (k_stick > 0) {
-        apply_stickiness(x, {1, 0}, x.x - lo_x, k_stick, m.stick_distance, dt);
-        apply_stickiness(x, {-1, 0}, hi_x - x.x, k_stick, m.stick_distance, dt);
-        apply_stickiness(x, {0, 1}, x.y - lo_y, k_stick, m.stick_distance, dt);
-        apply_stickiness(x, {0, -1}, hi_y - x.y, k_stick, m.stick_distance, dt);
-      }
-      s.corr_x[i] += x.x - p.x[i];
-      s.corr_y[i] += x.y - p.y[i];
-      p.x[i] = x.x;
-      p.y[i] = x.y;
+      apply_stickiness(x, n, d, k_stick, m.stick_distance, dt);
     }
+
+    // Domain walls: four half planes.
+    const float mu = wall_mu >= 0 ? wall_mu : mu_material;
+    const float k_stick = set.wall_stickiness >= 0 ? set.wall_stickiness : m.stickiness;
+    if (x.x < lo_x) {
+      apply_collision_impulse(x, prev, {1, 0}, mu, dt);
+      x.x = std::max(x.x, lo_x);
+    } else if (x.x > hi_x) {
+      apply_collision_impulse(x, prev, {-1, 0}, mu, dt);
+      x.x = std::min(x.x, hi_x);
+    }
+    if (x.y < lo_y) {
+      apply_collision_impulse(x, prev, {0, 1}, mu, dt);
+      x.y = std::max(x.y, lo_y);
+    } else if (x.y > hi_y) {
+      apply_collision_impulse(x, prev, {0, -1}, mu, dt);
+      x.y = std::min(x.y, hi_y);
+    }
+    // The friction step may not push a particle back out of the domain.
+    x.x = std::clamp(x.x, lo_x, hi_x);
+    x.y = std::clamp(x.y, lo_y, hi_y);
+    if (k_stick > 0) {
+      apply_stickiness(x, {1, 0}, x.x - lo_x, k_stick, m.stick_distance, dt);
+      apply_stickiness(x, {-1, 0}, hi_x - x.x, k_stick, m.stick_distance, dt);
+      apply_stickiness(x, {0, 1}, x.y - lo_y, k_stick, m.stick_distance, dt);
+      apply_stickiness(x, {0, -1}, hi_y - x.y, k_stick, m.stick_distance, dt);
+    }
+    s.corr_x[i] += x.x - p.x[i];
+    s.corr_y[i] += x.y - p.y[i];
+    p.x[i] = x.x;
+    p.y[i] = x.y;
+  };
+  // Without obstacles, a particle farther than any stickiness range from the
+  // walls is left as it is: eight such particles at a time are skipped after a
+  // vector test (most of a tank's particles; the scalar path cost 4% of a
+  // water substep).
+  float margin = 0;  // the widest stickiness range that acts on the walls
+  for (size_t k = 0; k < s.nmat(); ++k) {
+    const float k_stick = set.wall_stickiness >= 0 ? set.wall_stickiness : s.mc[k].stickiness;
+    if (k_stick > 0) margin = std::max(margin, s.mc[k].stick_distance);
+  }
+  const bool walls_only = s.shapes.empty();
+  const simd::vfloat free_lo_x = simd::splat(lo_x + margin), free_hi_x = simd::splat(hi_x - margin);
+  const simd::vfloat free_lo_y = simd::splat(lo_y + margin), free_hi_y = simd::splat(hi_y - margin);
+  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+    size_t i = begin;
+    if (walls_only) {
+      for (; i + simd::kLanes <= end; i += simd::kLanes) {
+        const simd::vfloat x = simd::load(p.x.data() + i), y = simd::load(p.y.data() + i);
+        // Not "outside": a NaN is not free either, and goes the scalar way.
+        const simd::vint free =
+            (x >= free_lo_x) & (x <= free_hi_x) & (y >= free_lo_y) & (y <= free_hi_y);
+        if (simd::mask_bits(free) == (1u << simd::kLanes) - 1) continue;
+        for (size_t k = i; k < i + simd::kLanes; ++k)
+          resolve(k);
+      }
+    }
+    for (; i < end; ++i)
+      resolve(i);
   });
 }
 
