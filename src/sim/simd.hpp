@@ -138,6 +138,15 @@ inline vint gather(const uint32_t* base, vint index, vint mask) {
 #endif
 }
 
+// Writes the lanes of v whose mask is set to out[0], out[1], ... in lane
+// order (AVX-512 compress-store); returns how many. out needs room for them only.
+inline uint32_t compress_store(float* out, vint mask, vfloat v);
+inline uint32_t compress_store(uint32_t* out, vint mask, vint v);
+// base[index[k]] = value[k] for the lanes whose mask is set; the indices of
+// those lanes must differ.
+inline void scatter(uint32_t* base, vint index, vint mask, vint value);
+inline void scatter(float* base, vint index, vint mask, vfloat value);
+
 // Bit k set where lane k of the mask is set.
 inline uint32_t mask_bits(vint mask) {
 #if defined(__AVX__)
@@ -149,6 +158,63 @@ inline uint32_t mask_bits(vint mask) {
   for (int k = 0; k < kLanes; ++k)
     bits |= mask[k] ? 1u << k : 0u;
   return bits;
+#endif
+}
+
+inline uint32_t compress_store(float* out, vint mask, vfloat v) {
+#if defined(__AVX512VL__)
+  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
+  __m256 m;
+  std::memcpy(&m, &v, sizeof m);
+  _mm256_mask_compressstoreu_ps(out, k, m);
+  return static_cast<uint32_t>(__builtin_popcount(k));
+#else
+  uint32_t count = 0;
+  for (int l = 0; l < kLanes; ++l)
+    if (mask[l]) out[count++] = v[l];
+  return count;
+#endif
+}
+
+inline uint32_t compress_store(uint32_t* out, vint mask, vint v) {
+#if defined(__AVX512VL__)
+  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
+  __m256i m;
+  std::memcpy(&m, &v, sizeof m);
+  _mm256_mask_compressstoreu_epi32(out, k, m);
+  return static_cast<uint32_t>(__builtin_popcount(k));
+#else
+  uint32_t count = 0;
+  for (int l = 0; l < kLanes; ++l)
+    if (mask[l]) out[count++] = static_cast<uint32_t>(v[l]);
+  return count;
+#endif
+}
+
+inline void scatter(uint32_t* base, vint index, vint mask, vint value) {
+#if defined(__AVX512VL__)
+  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
+  __m256i i, v;
+  std::memcpy(&i, &index, sizeof i);
+  std::memcpy(&v, &value, sizeof v);
+  _mm256_mask_i32scatter_epi32(base, k, i, v, 4);
+#else
+  for (int l = 0; l < kLanes; ++l)
+    if (mask[l]) base[index[l]] = static_cast<uint32_t>(value[l]);
+#endif
+}
+
+inline void scatter(float* base, vint index, vint mask, vfloat value) {
+#if defined(__AVX512VL__)
+  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
+  __m256i i;
+  __m256 v;
+  std::memcpy(&i, &index, sizeof i);
+  std::memcpy(&v, &value, sizeof v);
+  _mm256_mask_i32scatter_ps(base, k, i, v, 4);
+#else
+  for (int l = 0; l < kLanes; ++l)
+    if (mask[l]) base[index[l]] = value[l];
 #endif
 }
 

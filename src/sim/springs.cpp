@@ -44,16 +44,17 @@ struct CandidateRanges {
 
 // Calls fn(j, r2) for every particle j within h of particle i with which i
 // makes a new spring: same material, a higher id (i would own it), no spring
-// between them yet (linked[j - window] == 0), and, if newborn_only, j newborn. All
+// between them yet (linked[j - window] != stamp), and, if newborn_only, j newborn. All
 // of it is tested eight candidates at a time: in a settled plastic material
 // nearly every neighbour is linked already, and tested one by one the few new
 // ones cost a branch on every neighbour.
 template <class Fn>
 void for_each_new_partner(const WorldState& s, const float* x, const float* y, uint32_t i,
-                          const CandidateRanges& ranges, float h2, const uint8_t* linked,
-                          uint32_t window, bool newborn_only, Fn&& fn) {
+                          const CandidateRanges& ranges, float h2, const uint32_t* linked,
+                          uint32_t window, uint32_t stamp, bool newborn_only, Fn&& fn) {
   using vu16 = uint16_t __attribute__((vector_size(16)));
   using vu8 = uint8_t __attribute__((vector_size(8)));
+  const vint own_stamp = simd::splat_int(static_cast<int32_t>(stamp));
   const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]), h2v = simd::splat(h2);
   const uint32_t* id = s.p.id.data();
   const uint16_t* material = s.p.material.data();
@@ -73,13 +74,14 @@ void for_each_new_partner(const WorldState& s, const float* x, const float* y, u
       if (whole) {
         vint partner_id;
         vu16 partner_material;
-        vu8 partner_linked, partner_newborn;
+        vint partner_linked;
+        vu8 partner_newborn;
         std::memcpy(&partner_id, id + j0, sizeof partner_id);
         std::memcpy(&partner_material, material + j0, sizeof partner_material);
         std::memcpy(&partner_linked, linked + (j0 - window), sizeof partner_linked);
         make &= (partner_id > own_id) &
                 (__builtin_convertvector(partner_material, vint) == own_material) &
-                (__builtin_convertvector(partner_linked, vint) == zero);
+                (partner_linked != own_stamp);
         if (newborn_only) {
           std::memcpy(&partner_newborn, newborn + j0, sizeof partner_newborn);
           make &= __builtin_convertvector(partner_newborn, vint) != zero;
@@ -91,7 +93,7 @@ void for_each_new_partner(const WorldState& s, const float* x, const float* y, u
         const int k = __builtin_ctz(bits);
         bits &= bits - 1;
         const uint32_t j = j0 + k;
-        if (!whole && (id[j] <= id_i || material[j] != mat_i || linked[j - window] ||
+        if (!whole && (id[j] <= id_i || material[j] != mat_i || linked[j - window] == stamp ||
                        (newborn_only && !newborn[j])))
           continue;
         fn(j, r2[k]);
@@ -118,20 +120,23 @@ void relax_springs(WorldState& s, float dt) {
 
   // Each particle's displacement from springs owned in its own row of cells,
   // the row below and the row above (see the top of the file).
+  // One array of three segments, so that a partner's accumulator is at
+  // rows_up n + j and eight of them are gathered and scattered at once.
   s.disp_x.resize(n);
   s.disp_y.resize(n);
-  s.pair_below_x.resize(n);
-  s.pair_below_y.resize(n);
-  s.pair_above_x.resize(n);
-  s.pair_above_y.resize(n);
-  float* const acc_x[3] = {s.pair_above_x.data(), s.disp_x.data(), s.pair_below_x.data()};
-  float* const acc_y[3] = {s.pair_above_y.data(), s.disp_y.data(), s.pair_below_y.data()};
+  s.spring_acc_x.resize(3 * n);
+  s.spring_acc_y.resize(3 * n);
+  float* const acc_x[3] = {s.spring_acc_x.data(), s.spring_acc_x.data() + n,
+                           s.spring_acc_x.data() + 2 * n};
+  float* const acc_y[3] = {s.spring_acc_y.data(), s.spring_acc_y.data() + n,
+                           s.spring_acc_y.data() + 2 * n};
   s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (int k = 0; k < 3; ++k) {
       std::fill(acc_x[k] + begin, acc_x[k] + end, 0.0f);
       std::fill(acc_y[k] + begin, acc_y[k] + end, 0.0f);
     }
   });
+  const vint segment = simd::splat_int(static_cast<int32_t>(n));
   struct FarTerm {
     uint32_t j;
     float x, y;
@@ -139,8 +144,9 @@ void relax_springs(WorldState& s, float dt) {
   std::vector<std::vector<FarTerm>> far(chunks);
 
   s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
-    std::vector<uint8_t> linked;   // per particle of the window, see below
-    std::vector<uint32_t> marked;  // the particles marked in it
+    // Per particle of the window (see below): the stamp i + 1 of the last
+    // particle i linked to it, so marks need no clearing.
+    std::vector<uint32_t> linked;
     Springs::Writer writer(springs);
     for (size_t c = first_chunk; c < end_chunk; ++c) {
       const size_t written_before = writer.written();
@@ -183,6 +189,7 @@ void relax_springs(WorldState& s, float dt) {
             // Existing springs, eight at a time: plastic flow of the rest length,
             // removal, and the displacement of those kept.
             const Springs::Row row = springs.row(a);
+            const uint32_t stamp = i + 1;
             const Springs::Writer::Slot out = writer.open_row(row.count + candidates);
             uint32_t out_count = 0;
             const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
@@ -220,8 +227,6 @@ void relax_springs(WorldState& s, float dt) {
               const vfloat inv_r = 1.0f / simd::max(r, simd::splat(1e-6f * h));
               vfloat ux = dx * inv_r, uy = dy * inv_r;
               const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
-              uint32_t bits = simd::mask_bits(present);
-              const uint32_t kept_bits = simd::mask_bits(kept);
               if (simd::any(kept & (r <= simd::splat(1e-6f * h)))) {
                 // Rare: particles on top of each other get a fixed pair direction.
                 for (int l = 0; l < simd::kLanes; ++l) {
@@ -235,26 +240,33 @@ void relax_springs(WorldState& s, float dt) {
               const vfloat half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
               own_x -= half_x;
               own_y -= half_y;
-              while (bits) {
-                const int l = __builtin_ctz(bits);
-                bits &= bits - 1;
-                const uint32_t jl = static_cast<uint32_t>(j[l]);
-                if (jl - window < linked.size()) {
-                  linked[jl - window] = 1;
-                  marked.push_back(jl);
-                }
-                if (!(kept_bits >> l & 1u)) continue;
-                out.partner[out_count] = static_cast<uint32_t>(partner[l]);
-                out.rest[out_count++] = rest[l];
-                // The partner's accumulator by its row: below, same, above. An
-                // index rather than branches: the three are about equally likely.
-                if (jl >= below_begin && jl < above_end) {
-                  const int rows_up = (jl >= row_b) + (jl >= row_e);
-                  acc_x[rows_up][jl] += half_x[l];
-                  acc_y[rows_up][jl] += half_y[l];
-                } else {
-                  far[c].push_back({jl, half_x[l], half_y[l]});
-                }
+              // Every present partner is marked linked, kept or not; the kept
+              // springs are written in order.
+              const vint in_window_index = j - simd::splat_int(static_cast<int32_t>(window));
+              const vint in_window =
+                  present & (in_window_index >= simd::splat_int(0)) &
+                  (in_window_index < simd::splat_int(static_cast<int32_t>(linked.size())));
+              simd::scatter(linked.data(), in_window_index, in_window,
+                            simd::splat_int(static_cast<int32_t>(stamp)));
+              simd::compress_store(out.partner + out_count, kept, partner);
+              out_count += simd::compress_store(out.rest + out_count, kept, rest);
+              // The partners' halves, to their accumulators by their rows of
+              // cells (below, same, above: segments 0, 1, 2 of spring_acc), eight
+              // at once: a row's partners differ, so no two lanes add to one
+              // accumulator. Partners more than a row away go to the far list.
+              const vint at_or_above = j >= simd::splat_int(static_cast<int32_t>(row_b));
+              const vint above = j >= simd::splat_int(static_cast<int32_t>(row_e));
+              const vint near = kept & (j >= simd::splat_int(static_cast<int32_t>(below_begin))) &
+                                (j < simd::splat_int(static_cast<int32_t>(above_end)));
+              const vint slot = j + (at_or_above & segment) + (above & segment);
+              simd::scatter(s.spring_acc_x.data(), slot, near,
+                            simd::gather(s.spring_acc_x.data(), slot, near) + half_x);
+              simd::scatter(s.spring_acc_y.data(), slot, near,
+                            simd::gather(s.spring_acc_y.data(), slot, near) + half_y);
+              for (uint32_t far_bits = simd::mask_bits(kept & ~near); far_bits;
+                   far_bits &= far_bits - 1) {
+                const int l = __builtin_ctz(far_bits);
+                far[c].push_back({static_cast<uint32_t>(j[l]), half_x[l], half_y[l]});
               }
             }
             acc_x[1][i] += simd::sum(own_x);
@@ -266,14 +278,11 @@ void relax_springs(WorldState& s, float dt) {
             // linked again, even if its spring was just removed. L = r: a new
             // spring moves nothing this substep.
             const bool newborn_only = !plastic && !p.newborn[i];
-            for_each_new_partner(s, x, y, i, ranges, h2, linked.data(), window, newborn_only,
+            for_each_new_partner(s, x, y, i, ranges, h2, linked.data(), window, stamp, newborn_only,
                                  [&](uint32_t j, float r2) {
                                    out.partner[out_count] = p.id[j];
                                    out.rest[out_count++] = std::sqrt(r2);
                                  });
-            for (const uint32_t j : marked)
-              linked[j - window] = 0;
-            marked.clear();
             // The old row is read: its page may go to the next rows written.
             writer.release_old_row(a);
             writer.close_row(a, out_count);
@@ -293,14 +302,14 @@ void relax_springs(WorldState& s, float dt) {
 
   s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      acc_x[1][i] += acc_x[0][i] + acc_x[2][i];
-      acc_y[1][i] += acc_y[0][i] + acc_y[2][i];
+      s.disp_x[i] = acc_x[1][i] + (acc_x[0][i] + acc_x[2][i]);
+      s.disp_y[i] = acc_y[1][i] + (acc_y[0][i] + acc_y[2][i]);
     }
   });
   for (const std::vector<FarTerm>& terms : far)
     for (const FarTerm& term : terms) {
-      acc_x[1][term.j] += term.x;
-      acc_y[1][term.j] += term.y;
+      s.disp_x[term.j] += term.x;
+      s.disp_y[term.j] += term.y;
     }
   apply_displacements(s);
 }

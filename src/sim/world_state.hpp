@@ -124,8 +124,9 @@ struct WorldState {
   std::vector<float> pressure, pressure_near, dvx, dvy, damping;
   // The pair sweeps' sums from the row below (pair_sweep.hpp), for any pass.
   std::vector<float> pair_below_x, pair_below_y;
-  // The spring displacements' sums from the row above (springs.cpp).
-  std::vector<float> pair_above_x, pair_above_y;
+  // The spring displacements' sums (springs.cpp), 3n each: the terms from the
+  // row of cells above a particle, its own row and the row below.
+  std::vector<float> spring_acc_x, spring_acc_y;
   // Displacement of the current pass, and the sum of all position corrections
   // since the prediction (see apply_displacements).
   std::vector<float> disp_x, disp_y, corr_x, corr_y;
