@@ -16,10 +16,10 @@
 // thread that handles its particle, into pages that rows read earlier in the
 // pass have freed (spring_rows.hpp), so the springs are not held twice. The
 // two equal and opposite halves of D go to both ends in an order that does
-// not depend on the thread count: as in pair_sweep.hpp, a particle's terms from its own
-// row of cells, the row below and the row above go to three accumulators with
-// one writing thread each; the few springs stretched across more rows go to a
-// list applied in order afterwards.
+// not depend on the thread count: as in pair_sweep.hpp, a particle's terms
+// from its own row of cells, the row below and the row above go to three
+// accumulators with one writing thread each; the few springs stretched
+// across more rows go to a list applied in order afterwards.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -119,9 +119,9 @@ void relax_springs(WorldState& s, float dt) {
   const float* y = s.pad_y.data();
 
   // Each particle's displacement from springs owned in its own row of cells,
-  // the row below and the row above (see the top of the file).
-  // One array of three segments, so that a partner's accumulator is at
-  // rows_up n + j and eight of them are gathered and scattered at once.
+  // the row below and the row above (see the top of the file): one array of
+  // three segments, so that a partner's accumulator is at rows_up n + j and
+  // eight of them are gathered and scattered at once.
   s.disp_x.resize(n);
   s.disp_y.resize(n);
   s.spring_acc_x.resize(3 * n);
