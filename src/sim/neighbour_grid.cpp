@@ -62,8 +62,6 @@ void NeighbourGrid::sort(const float* x, const float* y, size_t n, std::vector<u
     }
     band = {first, last};  // empty (first > last) for a chunk without particles
   });
-  for (size_t c = chunks; c < band_.size(); ++c)
-    band_[c] = Band{};
   // The exclusive prefix sum over (cell, chunk), in parallel over blocks of
   // cells: each block's total, a short serial scan of the totals, then each
   // block's offsets. Integer sums, so the same for any split.
