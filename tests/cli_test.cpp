@@ -120,6 +120,28 @@ TEST_F(Cli, DumpsParticleSnapshots) {
   EXPECT_EQ(files, 3);  // t = 0, 0.05, 0.1
 }
 
+// The state changes once a step (1/60 s): an interval below it would write the
+// same frame again and again (1e-9 wrote 1.6 GB in 30 s).
+TEST_F(Cli, ADumpIntervalBelowTheTimeStepIsRefused) {
+  const Result r =
+      ooze("run drop_in_pool --seconds 0.1 --quiet --dump " + path("d") + " --dump-every 1e-9");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--dump-every must be at least the time step"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(path("d")) && !fs::is_empty(path("d")));
+}
+
+TEST_F(Cli, ADumpEveryStepWritesEachFrameOnce) {
+  ASSERT_EQ(ooze("run drop_in_pool --seconds 0.1 --quiet --dump " + path("d") +
+                 " --dump-every 0.0166666667")
+                .code,
+            0);
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(path("d")))
+    ++files;
+  EXPECT_EQ(files, 7);  // t = 0 and each of the 6 steps
+}
+
 TEST_F(Cli, ReportStatsAndDumpsIncludeTheBodies) {
   ASSERT_EQ(ooze("run floating_boxes --seconds 0.1 --quiet --report " + path("r.json") +
                  " --stats " + path("s.csv") + " --dump " + path("d") + " --dump-every 0.1")
@@ -170,6 +192,12 @@ TEST_F(Cli, ADamagedStateFileIsRefused) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("junk.bin"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("not an Ooze state file"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, LoadingADirectorySaysSo) {
+  const Result r = ooze("run --load " + dir_.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, ABlowUpStopsTheRunWritesTheReportAndExits1) {
@@ -391,8 +419,27 @@ TEST_F(Cli, BenchRefusesBadFlags) {
   EXPECT_EQ(ooze("bench --particles 2000 --spacings 0.01").code, 2);
   EXPECT_EQ(ooze("bench --workload lava --particles 2000").code, 2);
   EXPECT_EQ(ooze("bench --particles 10").code, 2);
+  const Result negative = ooze("bench --particles -5");
+  EXPECT_EQ(negative.code, 2);
+  EXPECT_NE(negative.output.find("got -5"), std::string::npos) << negative.output;
   EXPECT_EQ(ooze("bench --particles 2000 --threads 0").code, 2);
   EXPECT_EQ(ooze("bench --particles 2000 --repeat 0").code, 2);
+}
+
+// A pool runs at most ThreadPool::kMaxThreads threads: more is refused, not
+// quietly cut down, and the same way by every command.
+TEST_F(Cli, TooManyOrNegativeThreadsAreRefusedByEveryCommand) {
+  for (const char* args :
+       {"run dam_break --seconds 0.1 --threads 65", "run dam_break --seconds 0.1 --threads -1",
+        "render dam_break --seconds 0.1 --threads 65 --frames ",
+        "bench --particles 2000 --threads 65"}) {
+    std::string command = args;
+    if (command.find("--frames") != std::string::npos) command += path("f");
+    const Result r = ooze(command);
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_NE(r.output.find("--threads must be"), std::string::npos) << command << r.output;
+    EXPECT_NE(r.output.find("to 64, got"), std::string::npos) << command << r.output;
+  }
 }
 
 TEST_F(Cli, ScenesListsEveryBuiltinScene) {

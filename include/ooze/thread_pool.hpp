@@ -30,6 +30,9 @@ namespace ooze {
 
 class ThreadPool {
  public:
+  // The most threads a pool runs; a larger request gets this many.
+  static constexpr int kMaxThreads = 64;
+
   // threads <= 0 means all hardware threads.
   explicit ThreadPool(int threads = 0);
   ~ThreadPool();
@@ -50,12 +53,12 @@ class ThreadPool {
   }
 
  private:
-  // One parallel_for call; it lives on the caller's stack until no worker holds it.
-  static constexpr int kMaxShares = 64;
+  static constexpr int kMaxShares = kMaxThreads;  // one share of a job per thread
   // The next chunk of a thread's share, alone on its cache line.
   struct alignas(64) ShareCursor {
     std::atomic<size_t> next{0};
   };
+  // One parallel_for call; it lives on the caller's stack until no worker holds it.
   struct Job {
     const std::function<void(size_t, size_t)>* fn = nullptr;
     size_t begin = 0, end = 0, grain = 1, chunks = 0;

@@ -3,6 +3,7 @@
 // of its own, so that its peak resident memory is its own.
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cstdint>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -29,11 +30,11 @@ namespace {
 
 struct BenchOptions {
   std::string workload = "water";
-  std::vector<size_t> particles{10000, 100000};
-  std::vector<int> threads;            // empty: 1 and 2, or 2 for realtime
-  std::vector<double> spacings;        // realtime only; empty: its default list
-  double seconds = 2.0;                // realtime only
-  std::vector<std::string> overrides;  // realtime only
+  std::vector<int64_t> particles{10000, 100000};  // signed, so that -5 is read as -5
+  std::vector<int> threads;                       // empty: 1 and 2, or 2 for realtime
+  std::vector<double> spacings;                   // realtime only; empty: its default list
+  double seconds = 2.0;                           // realtime only
+  std::vector<std::string> overrides;             // realtime only
   int substeps = 0;
   int repeat = 3;
   int warmup_steps = 10;
@@ -174,7 +175,7 @@ int bench(BenchOptions o, bool particles_given) {
               << o.workload << "\"\n";
     return kExitBadInput;
   }
-  for (size_t n : o.particles)
+  for (int64_t n : o.particles)
     if (n < 100 || n > 20000000) {
       std::cerr << cmd << ": --particles must each be 100 to 20,000,000, got " << n << "\n";
       return kExitBadInput;
@@ -202,8 +203,9 @@ int bench(BenchOptions o, bool particles_given) {
               "ms/substep", "Mpart-sub/s", "neighb.", "dens.err", "RSS MB", "B/particle", "status");
   nlohmann::json runs = nlohmann::json::array();
   bool any_failed = false;
-  for (size_t n : o.particles)
+  for (const int64_t count : o.particles)
     for (int t : o.threads) {
+      const auto n = static_cast<size_t>(count);
       const nlohmann::json r =
           run_in_child([&] { return run_one(o, workload, n, t); },
                        {{"workload", workload_name(workload)}, {"particles", n}, {"threads", t}});

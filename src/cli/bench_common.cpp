@@ -1,4 +1,5 @@
 #include "cli/bench_common.hpp"
+#include "thread_flag.hpp"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -20,10 +21,7 @@ double median(std::vector<double> v) {
 
 bool thread_counts_ok(const std::vector<int>& threads) {
   for (int t : threads)
-    if (t < 1 || t > 256) {
-      std::cerr << "ooze bench: --threads must each be 1 to 256, got " << t << "\n";
-      return false;
-    }
+    if (!thread_flag_ok("ooze bench", t, false)) return false;
   return true;
 }
 

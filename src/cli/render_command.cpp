@@ -20,6 +20,7 @@
 #include "render/overlay.hpp"
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
+#include "thread_flag.hpp"
 
 namespace ooze::cli {
 
@@ -106,6 +107,7 @@ int render(const RenderOptions& o) {
       return kExitBadInput;
     }
   }
+  if (!thread_flag_ok("ooze render", o.threads)) return kExitBadInput;
   std::optional<LoadedWorld> loaded = load_world_reporting(o.scene, o.overrides, o.threads);
   if (!loaded) return kExitBadInput;
   World& world = loaded->world;

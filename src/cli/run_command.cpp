@@ -12,6 +12,7 @@
 #include "cli/run_outputs.hpp"
 #include "cli/scene_loading.hpp"
 #include "ooze/scene.hpp"
+#include "thread_flag.hpp"
 
 namespace ooze::cli {
 
@@ -70,10 +71,7 @@ int run(const RunOptions& o) {
     std::cerr << "ooze run: --dump-every needs --dump DIR\n";
     return kExitBadInput;
   }
-  if (o.threads < 0) {
-    std::cerr << "ooze run: --threads must be >= 0 (0 = all cores), got " << o.threads << "\n";
-    return kExitBadInput;
-  }
+  if (!thread_flag_ok("ooze run", o.threads)) return kExitBadInput;
 
   std::optional<World> world;
   std::vector<int> materials;
@@ -95,6 +93,13 @@ int run(const RunOptions& o) {
     name = loaded->scene.name;
   }
   world->set_threads(o.threads);
+  // The state changes once a step: a shorter interval would write the same
+  // frame again and again.
+  if (!o.dump_dir.empty() && o.dump_every < world->settings().time_step * (1 - 1e-6)) {
+    std::cerr << "ooze run: --dump-every must be at least the time step ("
+              << world->settings().time_step << " s), got " << o.dump_every << "\n";
+    return kExitBadInput;
+  }
   if (!writable(o.report, "--report") || !writable(o.stats, "--stats") ||
       !writable(o.save, "--save"))
     return kExitBadInput;
@@ -116,7 +121,7 @@ int run(const RunOptions& o) {
   double next_dump = world->time();
   auto dump_if_due = [&] {
     if (o.dump_dir.empty()) return;
-    while (world->time() + 1e-9 >= next_dump) {
+    if (world->time() + 1e-9 >= next_dump) {
       char file[64];
       std::snprintf(file, sizeof file, "particles_%06d.csv", dump_index);
       write_particle_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
@@ -125,7 +130,8 @@ int run(const RunOptions& o) {
         write_body_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
       }
       ++dump_index;
-      next_dump += o.dump_every;
+      while (next_dump <= world->time() + 1e-9)
+        next_dump += o.dump_every;
     }
   };
 

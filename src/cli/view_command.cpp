@@ -7,6 +7,7 @@
 #include "app/sandbox.hpp"
 #include "cli/commands.hpp"
 #include "cli/scene_loading.hpp"
+#include "thread_flag.hpp"
 
 namespace ooze::cli {
 
@@ -23,10 +24,7 @@ int view(const ViewOptions& o) {
   const char* cmd = "ooze view";
   app::SandboxOptions options;
   if (!parse_size(o.size, cmd, &options.width, &options.height)) return kExitBadInput;
-  if (o.threads < 0) {
-    std::cerr << cmd << ": --threads must be >= 0 (0 = all cores), got " << o.threads << "\n";
-    return kExitBadInput;
-  }
+  if (!thread_flag_ok(cmd, o.threads)) return kExitBadInput;
   std::optional<LoadedWorld> loaded = load_world_reporting(o.scene, o.overrides, o.threads);
   if (!loaded) return kExitBadInput;
   const char* display = std::getenv("DISPLAY");

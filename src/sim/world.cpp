@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -769,6 +770,8 @@ void World::save_file(const std::string& path) const {
 }
 
 World World::load_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw StateFileError(path + ": is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw StateFileError(path + ": cannot open");
   try {
