@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,8 +22,8 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result ooze(const std::string& args) {
-  const std::string command = std::string(OOZE_BINARY) + " " + args + " 2>&1";
+Result ooze_command(const std::string& line) {
+  const std::string command = line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   Result r;
   if (!pipe) return r;
@@ -33,6 +34,16 @@ Result ooze(const std::string& args) {
   const int status = pclose(pipe);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+Result ooze(const std::string& args) {
+  return ooze_command(std::string(OOZE_BINARY) + " " + args);
+}
+
+// The same, stopped by coreutils' timeout after the given seconds (code 124).
+Result ooze_within(int seconds, const std::string& args) {
+  return ooze_command("timeout " + std::to_string(seconds) + " " + std::string(OOZE_BINARY) + " " +
+                      args);
 }
 
 class Cli : public ::testing::Test {
@@ -311,6 +322,27 @@ INSTANTIATE_TEST_SUITE_P(
                  "\"box\", \"size\": [0.1, 0.1], \"position\": [0.5, 0.5], \"densty\": 300}]}",
                  "2:74: bodies[0]: unknown key \"densty\" (did you mean \"density\"?)"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+
+// A long block of points written on one line, as exporters write them.
+// Finding each value's column used to count from the line's start for every
+// value: 45 s for 100,000 points, against 0.3 s now. The 20 s limit tells a
+// hang from a check.
+TEST_F(Cli, CheckIsLinearInTheLengthOfALine) {
+  std::string positions;
+  for (int k = 0; k < 100000; ++k)
+    positions += (k ? "," : "") + std::string("[") + std::to_string(0.01 * (k % 100) + 0.005) +
+                 "," + std::to_string(0.01 * (k / 100 % 100) + 0.005) + "]";
+  const std::string scene =
+      write("long.json",
+            "{\"domain\": {\"width\": 1, \"height\": 1}, \"blocks\": [{\"shape\": "
+            "\"points\", \"material\": \"water\", \"positions\": [" +
+                positions + "], \"colour\": 1}]}");
+  const Result r = ooze_within(20, "check " + scene);
+  ASSERT_NE(r.code, 124) << "check took over 20 s";
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("long.json:1:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("blocks[0]: unknown key \"colour\""), std::string::npos) << r.output;
+}
 
 TEST_F(Cli, ABadOverrideNamesTheFlag) {
   const Result r = ooze("run dam_break --seconds 0.1 --set materials.water.viscosity_linear=-1");

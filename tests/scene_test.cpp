@@ -369,6 +369,19 @@ TEST(SceneErrors, ColumnsCountCharactersNotBytes) {
             "test.json:1:22: domain.width: must be > 0, got -1");
 }
 
+// Columns carry on along a line from one value to the next: a multi-byte
+// character between two values still counts once, and a second line restarts.
+TEST(SceneErrors, ColumnsStayRightAlongALongLineAndOnTheNext) {
+  std::string line = "{\"name\": \"\xC3\xA9\", \"gravity\": [0, -9.81], \"domain\": {";
+  const size_t width_column = line.size() - 1 + 10;  // "é" is 2 bytes, 1 column
+  line += "\"width\": -1, \"height\": 2}";
+  EXPECT_EQ(error_of(line + "}"),
+            "test.json:1:" + std::to_string(width_column) + ": domain.width: must be > 0, got -1");
+  EXPECT_EQ(error_of("{\"name\": \"\xC3\xA9\", \"domain\": {\"width\": 1, \"height\": 2},\n"
+                     "\"\xC3\xA9\": 1}"),
+            "test.json:2:1: unknown key \"\xC3\xA9\"");
+}
+
 TEST(SceneErrors, WrongTypeNamesExpectedType) {
   const std::string text = R"({
   "domain": {"width": "3", "height": 2}

@@ -37,7 +37,10 @@ void append_utf8(std::string& out, unsigned long cp) {
   }
 }
 
-// Maps byte offsets to line:column with a table of line starts.
+// Maps byte offsets to line:column with a table of line starts. The scanner
+// asks for offsets in increasing order, so the column count carries on from
+// the last answer on the same line: a document all on one line costs its
+// length once, not its length for every value in it.
 class LineTable {
  public:
   explicit LineTable(const std::string& text) : text_(text), bom_(has_bom(text)) {
@@ -46,16 +49,22 @@ class LineTable {
       if (text[i] == '\n') starts_.push_back(i + 1);
   }
 
-  TextPosition at(std::size_t offset) const {
+  TextPosition at(std::size_t offset) {
     offset = std::min(offset, text_.size());
     const auto it = std::upper_bound(starts_.begin(), starts_.end(), offset) - 1;
+    const int line = static_cast<int>(it - starts_.begin()) + 1;
+    if (line != last_line_ || offset < last_offset_) {
+      last_line_ = line;
+      last_offset_ = *it;
+      last_code_points_ = 0;
+    }
+    for (std::size_t i = last_offset_; i < offset; ++i)
+      if (!is_continuation_byte(static_cast<unsigned char>(text_[i]))) ++last_code_points_;
+    last_offset_ = offset;
     TextPosition p;
-    p.line = static_cast<int>(it - starts_.begin()) + 1;
-    int column = 1;
-    for (std::size_t i = *it; i < offset; ++i)
-      if (!is_continuation_byte(static_cast<unsigned char>(text_[i]))) ++column;
-    if (p.line == 1 && bom_ && offset >= 3) --column;  // the byte-order mark is invisible
-    p.column = column;
+    p.line = line;
+    p.column = last_code_points_ + 1;
+    if (line == 1 && bom_ && offset >= 3) --p.column;  // the byte-order mark is invisible
     return p;
   }
 
@@ -63,6 +72,10 @@ class LineTable {
   const std::string& text_;
   bool bom_;
   std::vector<std::size_t> starts_;
+  // The last offset asked for, its line, and the code points before it on that line.
+  int last_line_ = 0;
+  std::size_t last_offset_ = 0;
+  int last_code_points_ = 0;
 };
 
 // Values nested deeper than this are not recorded (their issues are reported at
