@@ -2,12 +2,14 @@
 // above all, the error messages (file, line, column, JSON path).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "ooze/scene.hpp"
+#include "scene/block_lattice.hpp"
 
 namespace ooze {
 namespace {
@@ -587,6 +589,25 @@ TEST(SceneErrors, PolygonWithTwoVertices) {
               "vertices": [[0, 0], [1, 1]]}]})";
   EXPECT_EQ(error_of(text),
             "test.json:3:27: blocks[0].vertices: a polygon needs at least 3 vertices, got 2");
+}
+
+// The simplicity check tests every pair of edges: a block polygon is held to
+// kMaxBlockVertices, and one more is refused before any pair is tested.
+TEST(SceneErrors, PolygonWithTooManyVertices) {
+  auto circle = [](std::size_t n) {
+    std::string v;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double a = 2 * 3.14159265358979 * static_cast<double>(k) / static_cast<double>(n);
+      v += (k ? "," : "") + std::string("[") + std::to_string(1.5 + 0.5 * std::cos(a)) + "," +
+           std::to_string(1 + 0.5 * std::sin(a)) + "]";
+    }
+    return minimal(R"("blocks": [{"shape": "polygon", "material": "water", "vertices": [)" + v +
+                   "]}]");
+  };
+  EXPECT_GT(parse_ok(circle(scene_impl::kMaxBlockVertices)).config.particles.size(),
+            1900u);  // pi 0.5^2 / 0.02^2 = 1963
+  EXPECT_EQ(error_of(circle(scene_impl::kMaxBlockVertices + 1)),
+            "test.json:1:104: blocks[0].vertices: a polygon has at most 10000 vertices, got 10001");
 }
 
 TEST(SceneErrors, SelfIntersectingPolygon) {

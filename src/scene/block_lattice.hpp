@@ -6,6 +6,7 @@
 // for a billion particles is refused instantly instead of exhausting memory.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,6 +48,11 @@ Lattice circle_lattice(Point center, double radius, double spacing, double budge
 // The rectangle lattice of the polygon's bounding box, keeping the points inside
 // the polygon by the even-odd rule.
 Lattice polygon_lattice(const std::vector<Point>& vertices, double spacing, double budget);
+
+// The most vertices a block polygon may have. polygon_problem tests every pair
+// of edges, so this bounds it at 5e7 tests (a fraction of a second), where
+// 100,000 vertices took 15 s; and filling costs rows times vertices.
+constexpr std::size_t kMaxBlockVertices = 10000;
 
 // Why vertices do not form a simple polygon, or "" when they do: repeated
 // vertices, zero area, or edges that cross, touch or fold back.

@@ -538,7 +538,7 @@ class SceneReader {
         if (center && radius && spacing_ok_)
           lattice = circle_lattice(point(*center), *radius, spacing_, budget());
       } else if (shape == "polygon") {
-        if (auto vertices = read_vertices(o, 0, polygon_problem)) {
+        if (auto vertices = read_vertices(o, kMaxBlockVertices, polygon_problem)) {
           if (spacing_ok_) lattice = polygon_lattice(*vertices, spacing_, budget());
         }
       } else if (shape == "points") {
@@ -661,8 +661,8 @@ class SceneReader {
                                        : WorldSettings{}.particle_cap);
   }
 
-  // The "vertices" of a polygon, checked by problem_of (which returns "" for
-  // a good polygon); max_count 0 is no limit.
+  // The "vertices" of a polygon, at most max_count of them, checked by
+  // problem_of (which returns "" for a good polygon).
   std::optional<std::vector<Point>> read_vertices(
       ObjectReader& o, std::size_t max_count,
       std::string (*problem_of)(const std::vector<Point>&)) {
@@ -677,8 +677,9 @@ class SceneReader {
       log_.at_value(path, "a polygon needs at least 3 vertices, got " + std::to_string(v->size()));
       return std::nullopt;
     }
-    if (max_count > 0 && v->size() > max_count) {
-      log_.at_value(path, "a body polygon has at most " + std::to_string(max_count) +
+    if (v->size() > max_count) {
+      log_.at_value(path, std::string(max_count == kMaxBodyVertices ? "a body" : "a") +
+                              " polygon has at most " + std::to_string(max_count) +
                               " vertices, got " + std::to_string(v->size()));
       return std::nullopt;
     }
