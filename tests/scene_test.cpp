@@ -631,6 +631,11 @@ TEST(SceneErrors, SourceWithZeroDirection) {
       "test.json:1:113: sources[0].stop: must be > start (2) or 0 for never, got 1");
   EXPECT_EQ(error_of(minimal(R"("sources": [{"position": [1, 1]}])")),
             "test.json:1:51: sources[0]: missing required key \"material\"");
+  // check says what run would refuse: a nozzle reaching past a wall.
+  EXPECT_EQ(error_of(minimal(
+                R"("sources": [{"material": "water", "position": [0.02, 1], "width": 0.5}])")),
+            "test.json:1:105: sources[0].width: the nozzle, 0.5 m wide across the direction, "
+            "reaches [-0.23, 1], outside the domain [0, 3] x [0, 2]");
 }
 
 TEST(SceneErrors, CohesionOfAMaterialWithItself) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "test_support.hpp"
 
@@ -25,6 +27,32 @@ TEST(Sources, EmitAtTheirRate) {
   World w(c);
   run_seconds(w, 1.0);
   EXPECT_NEAR(static_cast<double>(w.particle_count()), 300.0, 1.0);
+}
+
+// A nozzle that reaches past a wall would emit particles outside the world;
+// the run then failed with a "blow-up". The World refuses it, naming why.
+TEST(Sources, ANozzleAcrossAWallIsRefused) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  Source s = water_source(300);
+  s.position = {0.02f, 0.5f};
+  s.width = 0.5f;  // across the downward direction: x from -0.23 to 0.27
+  s.name = "tap";
+  c.sources.push_back(s);
+  try {
+    World w(c);
+    ADD_FAILURE() << "a nozzle across the wall was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("source \"tap\": the nozzle"), std::string::npos)
+        << e.what();
+  }
+  c.sources[0].width = 0.04f;  // within the wall: fine
+  EXPECT_NO_THROW(World{c});
+  EXPECT_EQ(source_problem(c.sources[0], 1.0f, 1.0f), "");
+  c.sources[0].direction = {1, 0};  // now across is vertical, 0.5 - 0.02 .. 0.5 + 0.02
+  c.sources[0].width = 1.2f;
+  EXPECT_NE(source_problem(c.sources[0], 1.0f, 1.0f).find("reaches [0.02, -0.1]"),
+            std::string::npos)
+      << source_problem(c.sources[0], 1.0f, 1.0f);
 }
 
 TEST(Sources, StopAtTheirLimit) {

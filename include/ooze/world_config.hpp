@@ -101,6 +101,13 @@ constexpr double kMinBodySide = 0.005;
 // body; the sandbox asks first.
 std::string body_problem(const BodyDef& body);
 
+// What is wrong with a source in a domain [0, width] x [0, height], or "" if
+// nothing: its numbers (finite, a direction that is not zero, width and rate
+// > 0), and its nozzle, the segment of its width across the direction centred
+// on its position, which must lie inside the domain: a particle emitted past
+// a wall would start outside the world.
+std::string source_problem(const Source& source, float width, float height);
+
 // The most substeps a step may take: far past any need (the paper's pass takes
 // 64 at 75,000 particles), and short of a count that would never finish.
 constexpr int kMaxSubsteps = 10000;

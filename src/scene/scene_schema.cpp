@@ -740,9 +740,11 @@ class SceneReader {
       if (const Json* m = o.require("material")) {
         if (auto index = material_ref(*m, o.path("material"), true)) s.material = *index;
       }
+      bool position_ok = false;
       if (auto p = o.required_vec2("position")) {
         s.position = *p;
-        if (domain_ok_ && !inside_domain(point(*p)))
+        position_ok = domain_ok_ && inside_domain(point(*p));
+        if (domain_ok_ && !position_ok)
           log_.at_value(o.path("position"), "lies outside " + domain_text() + ", got [" +
                                                 short_number(p->x) + ", " + short_number(p->y) +
                                                 "]");
@@ -755,7 +757,8 @@ class SceneReader {
       }
       if (auto x = o.number("speed", Range::non_negative())) s.speed = static_cast<float>(*x);
       if (auto x = o.number("spread", Range::non_negative())) s.spread = static_cast<float>(*x);
-      if (auto x = o.number("width", Range::positive())) s.width = static_cast<float>(*x);
+      const auto width = o.number("width", Range::positive());
+      if (width) s.width = static_cast<float>(*width);
       if (auto x = o.number("rate", Range::positive())) s.rate = static_cast<float>(*x);
       if (auto x = o.integer("limit", Range::non_negative())) s.limit = *x;
       if (auto x = o.number("lifetime", Range::non_negative())) s.lifetime = static_cast<float>(*x);
@@ -768,6 +771,12 @@ class SceneReader {
                                             ") or 0 for never, got " + format_number(*stop));
         else
           s.stop_time = static_cast<float>(*stop);
+      }
+      // The nozzle across the direction, as the World will check it.
+      if (position_ok && (width || !o.get("width"))) {
+        const std::string problem =
+            source_problem(s, static_cast<float>(width_), static_cast<float>(height_));
+        if (!problem.empty()) log_.at_value(o.path(o.get("width") ? "width" : "position"), problem);
       }
       o.finish();
       scene_.config.sources.push_back(s);

@@ -312,9 +312,11 @@ void check_consistency(const detail::WorldState& s, const detail::Springs::Flat&
     need(p.material[i] < s.materials.size(), "particle material out of range");
     need(p.id[i] < s.next_id, "particle id out of range");
   }
-  for (const Source& src : s.sources)
+  for (const Source& src : s.sources) {
     need(src.material >= 0 && static_cast<size_t>(src.material) < s.materials.size(),
          "source material out of range");
+    need(source_problem(src, set.width, set.height).empty(), "a source's numbers or its nozzle");
+  }
   for (const Material& m : s.materials)
     need(m.springs == SpringMode::kNone || m.springs == SpringMode::kElastic ||
              m.springs == SpringMode::kPlastic,

@@ -268,9 +268,12 @@ void validate(const WorldConfig& c) {
   for (const ParticleInit& p : c.particles)
     need(p.material >= 0 && p.material < static_cast<int>(c.materials.size()),
          "particle material out of range");
-  for (const Source& src : c.sources)
+  for (const Source& src : c.sources) {
     need(src.material >= 0 && src.material < static_cast<int>(c.materials.size()),
          "source material out of range");
+    const std::string problem = source_problem(src, s.width, s.height);
+    need(problem.empty(), "source \"" + src.name + "\": " + problem);
+  }
   for (const BodyDef& b : c.bodies)
     validate_body(b);
   for (const Cohesion& k : c.cohesion)
@@ -313,6 +316,32 @@ std::string body_problem(const BodyDef& b) {
     }
   }
   return "unknown shape";
+}
+
+std::string source_problem(const Source& src, float width, float height) {
+  const bool finite = std::isfinite(src.position.x) && std::isfinite(src.position.y) &&
+                      std::isfinite(src.direction.x) && std::isfinite(src.direction.y) &&
+                      std::isfinite(src.speed) && std::isfinite(src.spread) &&
+                      std::isfinite(src.width) && std::isfinite(src.rate);
+  if (!finite) return "its numbers must be finite";
+  if (src.direction.x == 0 && src.direction.y == 0) return "its direction must not be zero";
+  if (!(src.width > 0 && src.rate > 0 && src.speed >= 0 && src.spread >= 0))
+    return "width and rate must be > 0, speed and spread >= 0";
+  const Vec2 dir = normalized(src.direction);
+  const Vec2 half_across = Vec2{-dir.y, dir.x} * (0.5f * src.width);
+  // Within float rounding of the boundary counts as inside, as for blocks.
+  const float tolerance = 1e-6f * std::max({1.0f, width, height});
+  for (const Vec2 end : {src.position - half_across, src.position + half_across})
+    if (!(end.x >= -tolerance && end.y >= -tolerance && end.x <= width + tolerance &&
+          end.y <= height + tolerance)) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "the nozzle, %g m wide across the direction, reaches [%g, %g], outside the "
+                    "domain [0, %g] x [0, %g]",
+                    src.width, end.x, end.y, width, height);
+      return text;
+    }
+  return "";
 }
 
 World::World() : state_(std::make_unique<WorldState>()) {}
