@@ -138,8 +138,11 @@ void Renderer::ensure_field(int width, int height) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glBindFramebuffer(GL_FRAMEBUFFER, field_fbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, field_texture_, 0);
+  // Bound for drawing only: the caller's read framebuffer, from which the
+  // frame is read back, stays as it was.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, field_fbo_);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, field_texture_,
+                         0);
   field_width_ = width;
   field_height_ = height;
 }

@@ -148,6 +148,19 @@ def check_frames(ooze, tmp):
         check("b.%s_not_blank" % name, colours > 2 and blue > 0.01,
               "%d distinct colours (want > 2), %.2f%% fluid-blue pixels (want > 1%%)"
               % (colours, 100 * blue))
+    # The first frame is drawn like the others: the same background beside the
+    # tank, and about as much water (the column has barely moved by 0.1 s). It
+    # once read back the renderer's half-size field instead: black, the water
+    # small and cyan, no caption.
+    first, second = images[0], images[1]
+    side = (5, first.height // 2)
+    check("b.first_frame_background", png.pixel(first, *side) == png.pixel(second, *side),
+          "pixel %s: %s in frame 0, %s in frame 1" % (side, png.pixel(first, *side),
+                                                      png.pixel(second, *side)))
+    blue = [png.fraction_matching(img, 0, 0, img.width, img.height, png.is_fluid_blue)
+            for img in (first, second)]
+    check("b.first_frame_water", abs(blue[0] - blue[1]) < 0.2 * blue[1],
+          "fluid-blue fraction %.3f in frame 0, %.3f in frame 1" % tuple(blue))
     return images
 
 
