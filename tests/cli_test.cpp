@@ -474,6 +474,25 @@ TEST_F(Cli, TooManyOrNegativeThreadsAreRefusedByEveryCommand) {
   }
 }
 
+// check and run refuse the same world over --max-memory, before or after the
+// command, naming the key; a bad size is bad usage.
+TEST_F(Cli, MaxMemoryIsHeldToByCheckAndRun) {
+  for (const char* args : {"check dam_break --set spacing=0.002 --max-memory 50M",
+                           "run dam_break --set spacing=0.002 --seconds 0.1 --max-memory 50M",
+                           "--max-memory 50M run dam_break --set spacing=0.002 --seconds 0.1"}) {
+    const Result r = ooze(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.output.find("dam_break.json:7:13: blocks: the scene needs about"),
+              std::string::npos)
+        << args << "\n"
+        << r.output;
+  }
+  EXPECT_EQ(ooze("check dam_break --set spacing=0.002 --max-memory 1G").code, 0);
+  const Result bad = ooze("check dam_break --max-memory lots");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--max-memory must be a size"), std::string::npos) << bad.output;
+}
+
 TEST_F(Cli, ScenesListsEveryBuiltinScene) {
   const Result r = ooze("scenes");
   EXPECT_EQ(r.code, 0);

@@ -1,14 +1,18 @@
 // Scene loading: the lattice fill, the materials table, --set overrides and,
 // above all, the error messages (file, line, column, JSON path).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ooze/memory_budget.hpp"
 #include "ooze/scene.hpp"
+#include "ooze/world.hpp"
 #include "scene/block_lattice.hpp"
 
 namespace ooze {
@@ -1062,6 +1066,57 @@ TEST(SceneBuiltins, BodyScenesHaveTheirBodies) {
   ASSERT_EQ(f.config.bodies.size(), 3u);
   EXPECT_FLOAT_EQ(f.config.bodies[2].density, 700.0f);
   EXPECT_FLOAT_EQ(f.config.bodies[2].position.y, 0.65f);
+}
+
+// A world's memory is estimated before anything is allocated, and a scene that
+// would need more than the limit is refused at the key that needs the most.
+class MemoryLimit : public ::testing::Test {
+ protected:
+  void SetUp() override { saved_ = memory_limit(); }
+  void TearDown() override { set_memory_limit(saved_); }
+  double saved_ = 0;
+};
+
+TEST_F(MemoryLimit, ByDefaultThreeQuartersOfPhysicalMemory) {
+  const double physical =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  EXPECT_DOUBLE_EQ(memory_limit(), 0.75 * physical);
+}
+
+TEST_F(MemoryLimit, ASceneOverTheLimitIsRefusedAtTheKeyResponsible) {
+  set_memory_limit(50e6);
+  // 300,000 particles of water, about 66 MB.
+  const std::string many = R"({"domain": {"width": 3, "height": 2}, "spacing": 0.002,
+  "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0], "max": [1, 1.2]}]})";
+  const std::string error = error_of(many);
+  EXPECT_EQ(error.rfind("test.json:2:13: blocks: the scene needs about ", 0), 0u) << error;
+  EXPECT_NE(error.find("(300000 particles: 66 MB, neighbour grid: "), std::string::npos) << error;
+  EXPECT_NE(error.find("more than the limit of 50 MB (--max-memory"), std::string::npos) << error;
+  // A source can fill the world up to its cap.
+  const std::string capped = error_of(minimal(R"("particle_cap": 1000000,
+    "sources": [{"material": "water", "position": [1, 1]}])"));
+  EXPECT_EQ(capped.rfind("test.json:1:55: particle_cap: the scene needs about ", 0), 0u) << capped;
+  EXPECT_NE(capped.find("(1000000 particles: 220 MB"), std::string::npos) << capped;
+  // A wide domain's neighbour grid (20 million cells).
+  EXPECT_EQ(error_of(R"({"domain": {"width": 600, "height": 60}})")
+                .rfind("test.json:1:12: domain: the scene needs about", 0),
+            0u);
+  set_memory_limit(100e6);
+  EXPECT_EQ(parse_ok(many).config.particles.size(), 300000u);
+}
+
+TEST_F(MemoryLimit, TheWorldRefusesWhatTheSceneWould) {
+  WorldConfig c = parse_ok(R"({"domain": {"width": 3, "height": 2}, "spacing": 0.002,
+  "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0], "max": [1, 1.2]}]})")
+                      .config;
+  set_memory_limit(50e6);
+  try {
+    World w(c);
+    ADD_FAILURE() << "a world over the memory limit was made";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(300000 particles: 66 MB"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "block_lattice.hpp"
 #include "body_geometry.hpp"
+#include "ooze/memory_budget.hpp"
 #include "suggest.hpp"
 
 namespace ooze::scene_impl {
@@ -110,6 +111,7 @@ class SceneReader {
     top.finish();
 
     scene_.used_materials.assign(used_.begin(), used_.end());
+    if (log_.empty()) check_memory();
     if (log_.empty()) fill_particles();
     return std::move(scene_);
   }
@@ -576,6 +578,7 @@ class SceneReader {
         blocks_.push_back(std::move(block));
       }
     }
+    block_particles_ = total;
     // Checked before a single particle is allocated (fill_particles).
     if (cap_ok_ && total > static_cast<double>(settings().particle_cap)) {
       log_.at_value("blocks", "the blocks make " + std::string(any_estimate ? "about " : "") +
@@ -586,6 +589,14 @@ class SceneReader {
         if (!b.lattice.enumerated)
           log_.at_value(b.path, "is too large to fill at spacing " + format_number(spacing_));
     }
+  }
+
+  // The world's memory, estimated as the World will (memory_budget.hpp), before
+  // a particle is allocated, and reported at the key that needs the most.
+  void check_memory() {
+    const MemoryNeed need = memory_need(scene_.config, block_particles_, scene_.used_materials);
+    const std::string problem = memory_problem(need);
+    if (!problem.empty()) log_.at_value(memory_key(need), "the scene " + problem);
   }
 
   // The "positions" and "velocities" of a points block, into block. Each
@@ -995,6 +1006,7 @@ class SceneReader {
   Scene scene_;
   bool domain_ok_ = false, spacing_ok_ = true, cap_ok_ = true;
   double width_ = 0, height_ = 0, spacing_ = 0.02;
+  double block_particles_ = 0;  // what the blocks hold, counted before filling
   std::map<std::string, int> material_index_;
   std::vector<std::string> material_names_;
   std::set<int> used_;

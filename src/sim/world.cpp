@@ -22,6 +22,7 @@
 
 #include "body_engine.hpp"
 #include "body_shape.hpp"
+#include "ooze/memory_budget.hpp"
 #include "world_state.hpp"
 
 namespace ooze {
@@ -280,6 +281,8 @@ void validate(const WorldConfig& c) {
     need(k.a >= 0 && k.b >= 0 && k.a < static_cast<int>(c.materials.size()) &&
              k.b < static_cast<int>(c.materials.size()),
          "cohesion material out of range");
+  const std::string memory = memory_problem(memory_need(c));
+  need(memory.empty(), "the world " + memory);
 }
 
 }  // namespace
