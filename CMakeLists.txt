@@ -12,6 +12,7 @@ option(OOZE_BUILD_TESTS "Build the tests" ON)
 option(OOZE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(OOZE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OOZE_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(OOZE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
@@ -21,6 +22,12 @@ find_package(box2d 2.4 REQUIRED)
 set(OOZE_WARNINGS -Wall -Wextra)
 if(OOZE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OOZE_FUZZ)
+  # Coverage for libFuzzer in every library; only the fuzz targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(OOZE_NATIVE)
@@ -110,6 +117,9 @@ set_target_properties(ooze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 if(OOZE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(OOZE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Micro-benchmarks of the solver's passes (bench/): built, never run by ctest.

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   nlohmann-json3-dev libcli11-dev libbox2d-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format
+  clang-format clang libclang-rt-14-dev
   libsdl2-dev libepoxy-dev libimgui-dev libstb-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri
   ffmpeg xvfb xauth xdotool python3

@@ -488,6 +488,12 @@ TEST_F(Cli, MaxMemoryIsHeldToByCheckAndRun) {
         << r.output;
   }
   EXPECT_EQ(ooze("check dam_break --set spacing=0.002 --max-memory 1G").code, 0);
+  // A saved world is held to it too, before it is rebuilt.
+  ASSERT_EQ(ooze("run dam_break --set spacing=0.002 --seconds 0 --quiet --save " + path("s")).code,
+            0);
+  const Result load = ooze("run --load " + path("s") + " --seconds 0.1 --max-memory 50M");
+  EXPECT_EQ(load.code, 2);
+  EXPECT_NE(load.output.find("the saved world needs about"), std::string::npos) << load.output;
   const Result bad = ooze("check dam_break --max-memory lots");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("--max-memory must be a size"), std::string::npos) << bad.output;

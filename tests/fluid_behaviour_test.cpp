@@ -100,6 +100,21 @@ TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
   EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
 }
 
+// A world that blows up is stopped and reported. On the way its speeds are
+// huge, so the adaptive substep count asks for far more than its maximum, and
+// the count is clamped before it becomes an int (out of range, that cast is
+// undefined: UBSan found it through a forged state file).
+TEST(FluidBehaviour, AnAbsurdGravityIsABlowUpAtTheMostSubsteps) {
+  WorldConfig c = make_config(1.0f, 1.0f, {0, -1e30f});
+  add_rectangle(c, material_index("water"), 0.2f, 0.2f, 0.4f, 0.4f);
+  c.settings.substeps.max = 40;
+  World w(c);
+  w.step();
+  EXPECT_EQ(w.last_substeps(), 40);
+  EXPECT_TRUE(w.failed());
+  EXPECT_NE(w.failure().reason.find("blow-up"), std::string::npos) << w.failure().reason;
+}
+
 TEST(FluidBehaviour, TenSecondDamBreakStaysHealthy) {
   World w = world_from_scene("dam_break");
   const size_t n = w.particle_count();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <set>
 #include <utility>
@@ -90,6 +91,22 @@ TEST(NeighbourGrid, ParticlesOutsideTheDomainAreClampedIntoBorderCells) {
   std::vector<float> x = {-0.01f, 0.0f, 1.005f, 0.99f}, y = {0.5f, 0.5f, 0.5f, 0.5f};
   const Pairs expected = brute_pairs(x, y, 0.05f);
   EXPECT_EQ(grid_pairs(x, y, 1.0f, 1.0f, 0.05f), expected);
+}
+
+// A particle flying off in a blow-up (far away, infinite or NaN, before the
+// step's end notices) is still binned in a border cell: a float-to-int cast
+// out of range would be undefined behaviour (UBSan found it through a forged
+// state file).
+TEST(NeighbourGrid, FarInfiniteAndNaNCoordinatesFallInBorderCells) {
+  ooze::detail::NeighbourGrid grid;
+  grid.configure(1.0f, 1.0f, 0.1f);  // 20 columns, 10 rows
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(grid.cell_of(4e21f, 0.01f), 19u);
+  EXPECT_EQ(grid.cell_of(-inf, 0.01f), 0u);
+  EXPECT_EQ(grid.cell_of(nan, nan), 0u);
+  EXPECT_EQ(grid.cell_of(0.01f, inf), 9u * 20u);
+  EXPECT_EQ(grid.cell_of(0.99f, 0.99f), 9u * 20u + 19u);  // in range: as before
 }
 
 // The parallel sort keeps each chunk's counts between sorts and reads them

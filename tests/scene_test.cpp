@@ -442,6 +442,10 @@ TEST(SceneErrors, MissingDomainPointsAtEnclosingObject) {
 TEST(SceneErrors, SpacingMustBeBelowH) {
   EXPECT_EQ(error_of(minimal("\"h\": 0.05, \"spacing\": 0.05")),
             "test.json:1:61: spacing: must be < h (0.05), got 0.05");
+  // h of a million spacings: its lattice sums took hours before the first step.
+  EXPECT_EQ(error_of(minimal("\"h\": 0.06, \"spacing\": 1e-7")),
+            "test.json:1:61: spacing: must be at least h / 32 (0.001875), got 1e-07");
+  EXPECT_EQ(parse_ok(minimal("\"h\": 0.064, \"spacing\": 0.002")).config.settings.spacing, 0.002f);
 }
 
 TEST(SceneLoad, HAndSpacingFollowEachOtherAtTheDefaultRatio) {
@@ -542,14 +546,14 @@ TEST(SceneErrors, BlockOutsideDomain) {
 }
 
 TEST(SceneErrors, TooManyParticlesIsRefusedBeforeAllocating) {
-  // 1e6 x 1e6 cells would need terabytes; the count alone refuses it.
+  // 1e5 x 1e5 particles would need terabytes; the count alone refuses it.
   const std::string text =
-      R"({"domain": {"width": 1000, "height": 1000}, "h": 0.25, "spacing": 0.001,
+      R"({"domain": {"width": 100, "height": 100}, "h": 0.03, "spacing": 0.001,
   "particle_cap": 1000,
-  "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0], "max": [1000, 1000]},
+  "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0], "max": [100, 100]},
              {"shape": "rectangle", "material": "water", "min": [0, 0], "max": [0.01, 0.01]}]})";
   EXPECT_EQ(error_of(text),
-            "test.json:3:13: blocks: the blocks make 1000000000100 particles, more than "
+            "test.json:3:13: blocks: the blocks make 10000000100 particles, more than "
             "particle_cap 1000");
   EXPECT_EQ(error_of(minimal(R"("particle_cap": 1000,
     "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0], "max": [1, 1]}])")),

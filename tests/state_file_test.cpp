@@ -186,6 +186,28 @@ TEST(StateFile, RefusesForgedSettingsThatWouldHangOrOverflow) {
   EXPECT_NE(load_error(with_valid_checksum(infinite)).find("bad settings"), std::string::npos);
 }
 
+// Found by tests/fuzz/state_fuzzer.cpp: a forged particle 4e21 m away loaded,
+// and the next step cast its cell to an int out of range (undefined). A state
+// holds what a run can reach: particles inside the walls, finite velocities.
+TEST(StateFile, RefusesAParticleOutsideTheDomainOrNotFinite) {
+  World w(busy_config());
+  w.step();
+  std::stringstream file;
+  w.save(file);
+  const std::string bytes = file.str();
+  // The particles' x coordinates are stored in index order, as x() holds them.
+  std::string x_bytes(reinterpret_cast<const char*>(w.x()), 8 * sizeof(float));
+  const size_t at = bytes.find(x_bytes);
+  ASSERT_NE(at, std::string::npos);
+  for (const float bad : {4e21f, -0.5f, std::numeric_limits<float>::quiet_NaN()}) {
+    std::string forged = bytes;
+    std::memcpy(&forged[at], &bad, sizeof bad);
+    EXPECT_NE(load_error(with_valid_checksum(forged)).find("a particle outside the domain"),
+              std::string::npos)
+        << bad;
+  }
+}
+
 TEST(StateFile, LoadFileNamesThePath) {
   try {
     World::load_file("/nonexistent/state.bin");

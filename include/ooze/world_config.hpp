@@ -137,6 +137,11 @@ struct RelaxationPolicy {
   float tolerance = 1.0f;
 };
 
+// The largest h over spacing: some 3,200 neighbours a particle. The rest
+// densities are lattice sums over (2 h / spacing)^2 points, and a ratio of a
+// million would take hours before the first step.
+constexpr double kMaxSmoothingRatio = 32;
+
 // The solver's default interaction radius over rest spacing: a scene that sets
 // only one of them gets the other at this ratio.
 constexpr float kDefaultSmoothingRatio = 3.0f;

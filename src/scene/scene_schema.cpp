@@ -168,6 +168,11 @@ class SceneReader {
         log_.at_value("spacing",
                       "must be < h (" + format_number(h) + "), got " + format_number(*s));
         spacing_ok_ = false;
+      } else if (s && h_ok && h / *s > kMaxSmoothingRatio) {
+        log_.at_value("spacing", "must be at least h / " + format_number(kMaxSmoothingRatio) +
+                                     " (" + format_number(h / kMaxSmoothingRatio) + "), got " +
+                                     format_number(*s));
+        spacing_ok_ = false;
       } else if (s) {
         spacing_ = *s;
       } else {

@@ -22,11 +22,18 @@ class NeighbourGrid {
  public:
   static constexpr int kColumnsPerCell = 2;
 
+  // The cell index of v (a coordinate in cells) among count cells: outside
+  // them, the nearest one, and NaN the first, so that a particle flying off in
+  // a blow-up is still binned (a float-to-int cast out of range is undefined).
+  static int clamped_cell(float v, int count) {
+    return v >= 0 ? (v < static_cast<float>(count) ? static_cast<int>(v) : count - 1) : 0;
+  }
+
   void configure(float width, float height, float cell_size);
 
   uint32_t cell_of(float x, float y) const {
-    const int cx = std::clamp(static_cast<int>(x * inv_cell_width_), 0, nx_ - 1);
-    const int cy = std::clamp(static_cast<int>(y * inv_cell_), 0, ny_ - 1);
+    const int cx = clamped_cell(x * inv_cell_width_, nx_);
+    const int cy = clamped_cell(y * inv_cell_, ny_);
     return static_cast<uint32_t>(cy * nx_ + cx);
   }
 

@@ -81,12 +81,19 @@ inline vfloat min(vfloat a, vfloat b) {
 // The lanes' sum, always in the same order:
 // ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)), as three shuffles and adds
 // (lane by lane it was seven extracts and a chain of scalar adds).
+// GCC and clang spell a constant lane shuffle differently.
+#if defined(__clang__)
+#define OOZE_SHUFFLE(v, ...) __builtin_shufflevector(v, v, __VA_ARGS__)
+#else
+#define OOZE_SHUFFLE(v, ...) __builtin_shuffle(v, vint{__VA_ARGS__})
+#endif
 inline float sum(vfloat v) {
-  const vfloat a = v + __builtin_shuffle(v, vint{4, 5, 6, 7, 0, 1, 2, 3});
-  const vfloat b = a + __builtin_shuffle(a, vint{2, 3, 0, 1, 6, 7, 4, 5});
-  const vfloat c = b + __builtin_shuffle(b, vint{1, 0, 3, 2, 5, 4, 7, 6});
+  const vfloat a = v + OOZE_SHUFFLE(v, 4, 5, 6, 7, 0, 1, 2, 3);
+  const vfloat b = a + OOZE_SHUFFLE(a, 2, 3, 0, 1, 6, 7, 4, 5);
+  const vfloat c = b + OOZE_SHUFFLE(b, 1, 0, 3, 2, 5, 4, 7, 6);
   return c[0];
 }
+#undef OOZE_SHUFFLE
 
 inline bool any(vint mask) {
 #if defined(__AVX__)

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "ooze/memory_budget.hpp"
 #include "world_state.hpp"
 
 namespace ooze {
@@ -288,8 +289,8 @@ void check_consistency(const detail::WorldState& s, const detail::Springs::Flat&
        "particle arrays differ in length");
   need(!s.materials.empty(), "no materials");
   need(s.settings.h > 0 && s.settings.spacing > 0 && s.settings.spacing < s.settings.h &&
-           s.settings.time_step > 0 && s.settings.width >= 2 * s.settings.h &&
-           s.settings.height >= 2 * s.settings.h,
+           s.settings.h / s.settings.spacing <= kMaxSmoothingRatio && s.settings.time_step > 0 &&
+           s.settings.width >= 2 * s.settings.h && s.settings.height >= 2 * s.settings.h,
        "bad settings");
   const WorldSettings& set = s.settings;
   need(std::isfinite(set.width) && std::isfinite(set.height) && std::isfinite(set.h) &&
@@ -309,6 +310,12 @@ void check_consistency(const detail::WorldState& s, const detail::Springs::Flat&
   need(s.cohesion.size() == s.materials.size() * s.materials.size(), "cohesion table size");
   need(s.source_state.size() == s.sources.size(), "source state count");
   for (size_t i = 0; i < n; ++i) {
+    // A run keeps its particles inside the walls and stops at a NaN.
+    need(p.x[i] >= 0 && p.x[i] <= set.width && p.y[i] >= 0 && p.y[i] <= set.height,
+         "a particle outside the domain");
+    need(std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) && std::isfinite(p.px[i]) &&
+             std::isfinite(p.py[i]),
+         "a particle's velocity or previous position is not finite");
     need(p.material[i] < s.materials.size(), "particle material out of range");
     need(p.id[i] < s.next_id, "particle id out of range");
   }
@@ -402,6 +409,30 @@ void World::save(std::ostream& out) const {
   out.write(reinterpret_cast<const char*>(&checksum), sizeof checksum);
 }
 
+namespace {
+
+// The world the file holds, held to the memory limit as a scene's is
+// (memory_budget.hpp), before its grid and derived arrays are allocated.
+void check_memory(const detail::WorldState& s) {
+  WorldConfig c;
+  c.settings = s.settings;
+  c.materials = s.materials;
+  c.sources = s.sources;
+  std::vector<bool> used(s.materials.size(), false);
+  for (const uint16_t m : s.p.material)
+    used[m] = true;
+  std::vector<int> used_materials;
+  for (size_t m = 0; m < used.size(); ++m)
+    if (used[m]) used_materials.push_back(static_cast<int>(m));
+  for (const Source& src : s.sources)
+    used_materials.push_back(src.material);
+  const std::string problem =
+      memory_problem(memory_need(c, static_cast<double>(s.n()), used_materials));
+  if (!problem.empty()) throw StateFileError("the saved world " + problem);
+}
+
+}  // namespace
+
 World World::load(std::istream& in) {
   char magic[8] = {};
   in.read(magic, sizeof magic);
@@ -432,6 +463,7 @@ World World::load(std::istream& in) {
   serialize(r, s, springs);
   if (!r.at_end()) throw StateFileError("damaged state file (trailing bytes)");
   check_consistency(s, springs);
+  check_memory(s);
   s.springs.assign(springs);
   detail::rebuild_derived(s);
   detail::extend_spring_rows(s);

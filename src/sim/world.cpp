@@ -243,7 +243,9 @@ void validate(const WorldConfig& c) {
     if (!ok) throw std::invalid_argument(what);
   };
   need(s.h > 0 && std::isfinite(s.h), "h must be > 0");
-  need(s.spacing > 0 && s.spacing < s.h, "spacing must be > 0 and < h");
+  need(s.spacing > 0 && s.spacing < s.h && s.h / s.spacing <= kMaxSmoothingRatio,
+       "spacing must be > 0, < h and at least h / " +
+           std::to_string(static_cast<int>(kMaxSmoothingRatio)));
   need(s.width >= 2 * s.h && s.height >= 2 * s.h, "the domain must be at least 2 h wide and high");
   need(std::isfinite(s.width) && std::isfinite(s.height) &&
            static_cast<double>(s.width) / s.h * (static_cast<double>(s.height) / s.h) <=
@@ -440,8 +442,11 @@ int choose_substeps(const WorldState& s) {
       length(s.user_force.active ? Vec2{s.user_force.strength, 0} : Vec2{}) * set.time_step;
   const float dt_max = std::min(set.substeps.cfl * set.h / std::max(speed, 1e-6f),
                                 relaxation_substep_bound(s, used));
-  const int n = static_cast<int>(std::ceil(set.time_step / dt_max));
-  return std::clamp(n, set.substeps.min, set.substeps.max);
+  // Clamped before the cast: in a blow-up the speed can be huge or NaN, and a
+  // float-to-int cast out of range is undefined.
+  const float wanted = std::ceil(set.time_step / dt_max);
+  if (!(wanted < static_cast<float>(set.substeps.max))) return set.substeps.max;
+  return std::max(static_cast<int>(wanted), set.substeps.min);
 }
 
 class StageTimer {
