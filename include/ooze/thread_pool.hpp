@@ -2,7 +2,8 @@
 //
 // Work is cut into chunks whose boundaries depend only on the range and the
 // grain, never on the number of threads, and each chunk writes only its own
-// outputs. So results are bit-identical for any thread count (DESIGN.md 3).
+// outputs. So results are bit-identical for any thread count
+// (docs/ARCHITECTURE.md section 4).
 //
 // A substep makes some thirty parallel_for calls, a few hundred microseconds
 // apart. Waking a sleeping worker through a condition variable took about

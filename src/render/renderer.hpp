@@ -1,4 +1,4 @@
-// The OpenGL 3.3 renderer (DESIGN.md section 6). It draws a Snapshot into the
+// The OpenGL 3.3 renderer (docs/ARCHITECTURE.md section 1). It draws a Snapshot into the
 // framebuffer that is bound when draw() is called: the window's, or an
 // off-screen one for `ooze render`. It knows no window system.
 //

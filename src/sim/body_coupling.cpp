@@ -1,5 +1,5 @@
 // Particle-body interaction, Clavet et al. 2005 Algorithm 6 and sections
-// 6.1-6.2, on Box2D (DESIGN.md section 5).
+// 6.1-6.2, on Box2D (docs/ARCHITECTURE.md section 2, docs/MODEL.md section 13).
 //
 // Each substep, Box2D first advances the bodies (gravity, the impulses the
 // particles gave them in the previous substep, body-body and wall contacts).

@@ -1,5 +1,6 @@
 // Structure-of-arrays particle store. Hot arrays are contiguous and reordered
-// by cell every substep (DESIGN.md 3); ids are stable across reorders.
+// by cell every substep (docs/ARCHITECTURE.md section 3); ids are stable across
+// reorders.
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 // World: construction, the substep loop (Clavet et al. 2005 Algorithm 1,
-// extended: DESIGN.md section 2) and the public accessors.
+// extended: docs/ARCHITECTURE.md section 2) and the public accessors.
 //
-// One deliberate change to the order of DESIGN.md: particles are sorted by cell
+// One deliberate change to the paper's order: particles are sorted by cell
 // once, at the start of the substep, and that grid serves every pair pass of
 // the substep (viscosity, springs, relaxation). The state between substeps is
 // then just positions, velocities, order and springs, so a saved and reloaded
@@ -221,7 +221,8 @@ void rebuild_id_index(WorldState& s) {
     fill(0, s.n());  // while loading, before the pool exists
 }
 
-// Stage 5 of DESIGN.md, moved to the start of the substep (see the top of this file).
+// The paper's neighbour search (section 7.1), moved to the start of the
+// substep (see the top of this file).
 void sort_by_cell(WorldState& s) {
   const size_t n = s.n();
   extend_spring_rows(s);
@@ -475,7 +476,8 @@ bool springs_needed(const WorldState& s) {
   return false;
 }
 
-// One substep of Algorithm 1 (DESIGN.md section 2). Returns false on failure.
+// One substep of Algorithm 1 (docs/ARCHITECTURE.md section 2). Returns false on
+// failure.
 bool substep(WorldState& s, float dt) {
   using namespace detail;
   {
