@@ -9,7 +9,20 @@ target_compile_definitions(ooze_tests PRIVATE
   OOZE_BINARY="$<TARGET_FILE:ooze>"
   OOZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ooze_tests ooze)
-gtest_discover_tests(ooze_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Behaviour tests that simulate many seconds carry the label "slow": the
+# sanitizer run (scripts/test.sh) leaves them out with ctest -LE slow.
+set(OOZE_SLOW_TESTS
+  FluidBehaviour.TenSecondDamBreakStaysHealthy
+  FluidBehaviour.ThreeLayersSettleInOrderOfDensity
+  Bodies.ATiltedPlankSettlesFlat
+  Bodies.FloatingBoxesRestAtTheirArchimedesDepths
+  Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface
+  Bodies.ADenseBoxSinksToTheFloor)
+list(JOIN OOZE_SLOW_TESTS ":" OOZE_SLOW_FILTER)
+gtest_discover_tests(ooze_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${OOZE_SLOW_FILTER}"
+                     PROPERTIES TIMEOUT 600)
+gtest_discover_tests(ooze_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${OOZE_SLOW_FILTER}"
+                     PROPERTIES TIMEOUT 900 LABELS slow)
 
 # cmake --install and find_package(ooze) from another project. Not under the
 # sanitizers: the consumer would need their runtime flags too.

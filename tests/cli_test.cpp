@@ -321,7 +321,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "{\"domain\": {\"width\": 1, \"height\": 1},\n \"bodies\": [{\"shape\": "
                  "\"box\", \"size\": [0.1, 0.1], \"position\": [0.5, 0.5], \"densty\": 300}]}",
                  "2:74: bodies[0]: unknown key \"densty\" (did you mean \"density\"?)"}),
-    [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BadScene>& param_info) {
+      return std::string(param_info.param.name);
+    });
 
 // A long block of points written on one line, as exporters write them.
 // Finding each value's column used to count from the line's start for every

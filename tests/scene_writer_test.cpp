@@ -403,8 +403,8 @@ TEST_P(SceneRoundTrip, SavedWorldLoadsBackTheSame) {
 INSTANTIATE_TEST_SUITE_P(Builtins, SceneRoundTrip,
                          testing::Values("dam_break", "two_fluids", "floating_boxes", "fountain",
                                          "dam_break_obstacle", "jelly_drop", "clay"),
-                         [](const testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const testing::TestParamInfo<std::string>& param_info) {
+                           return param_info.param;
                          });
 
 // Every kind of thing the format has, off its defaults.

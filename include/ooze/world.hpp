@@ -113,6 +113,8 @@ class World {
 
   const WorldSettings& settings() const;
   const std::vector<Material>& materials() const;
+  // Indices of the materials in use, by particles or by sources, ascending.
+  std::vector<int> materials_in_use() const;
   const std::vector<Obstacle>& obstacles() const;
   const std::vector<Source>& sources() const;
   const std::vector<Drain>& drains() const;

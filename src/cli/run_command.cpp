@@ -28,18 +28,6 @@ struct RunOptions {
   bool quiet = false;
 };
 
-// Materials the outputs list: those in use by particles or sources.
-std::vector<int> materials_in_use(const World& world) {
-  std::vector<bool> used(world.materials().size(), false);
-  for (size_t i = 0; i < world.particle_count(); ++i)
-    used[world.material_index()[i]] = true;
-  for (const Source& s : world.sources())
-    used[s.material] = true;
-  std::vector<int> out;
-  for (size_t m = 0; m < used.size(); ++m)
-    if (used[m]) out.push_back(static_cast<int>(m));
-  return out;
-}
 
 // Checks that an output path can be written before any work is done.
 bool writable(const std::string& path, const char* flag) {
@@ -83,7 +71,7 @@ int run(const RunOptions& o) {
       std::cerr << "ooze run: --load " << e.what() << "\n";
       return kExitBadInput;
     }
-    materials = materials_in_use(*world);
+    materials = world->materials_in_use();
     name = o.load;
   } else {
     std::optional<LoadedWorld> loaded = load_world_reporting(o.scene, o.overrides, o.threads);

@@ -36,10 +36,10 @@ class SyntaxErrorFinder : public nlohmann::json_sax<Json> {
   bool end_object() override { return true; }
   bool start_array(std::size_t) override { return true; }
   bool end_array() override { return true; }
-  bool parse_error(std::size_t position, const std::string& last_token,
+  bool parse_error(std::size_t at, const std::string& last_token,
                    const nlohmann::detail::exception& ex) override {
     found = true;
-    this->position = position;
+    position = at;
     token = last_token;
     id = ex.id;
     what = ex.what();

@@ -298,10 +298,8 @@ std::string save_scene(const World& world, const std::string& name) {
   for (std::size_t i = 0; i < n; ++i)
     ++count[mat[i]];
   std::vector<bool> used(materials.size(), false);
-  for (std::size_t k = 0; k < materials.size(); ++k)
-    used[k] = count[k] > 0;
-  for (const Source& s : world.sources())
-    used[static_cast<std::size_t>(s.material)] = true;
+  for (const int k : world.materials_in_use())
+    used[static_cast<std::size_t>(k)] = true;
 
   Json doc = Json::object();
   if (!name.empty()) doc["name"] = name;

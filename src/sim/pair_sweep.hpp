@@ -45,7 +45,7 @@ void with_flag(bool flag, F&& f) {
     f(std::false_type{});
 }
 
-// The padded copies the eight-lane loads read (simd::padded_copy), made in
+// The padded copies the eight-lane loads read, made in
 // one parallel loop: each copy's kLanes extra entries are set to its pad.
 struct PaddedCopy {
   const std::vector<float>* from;

@@ -225,12 +225,4 @@ inline void scatter(float* base, vint index, vint mask, vfloat value) {
 #endif
 }
 
-// Copies v into out with kLanes more elements after it, set to pad, so that
-// eight-wide loads at the end of a candidate range stay in bounds.
-inline void padded_copy(const std::vector<float>& v, std::vector<float>& out, float pad) {
-  out.resize(v.size() + kLanes);
-  std::copy(v.begin(), v.end(), out.begin());
-  std::fill(out.begin() + v.size(), out.end(), pad);
-}
-
 }  // namespace ooze::detail::simd

@@ -418,14 +418,10 @@ void check_memory(const detail::WorldState& s) {
   c.settings = s.settings;
   c.materials = s.materials;
   c.sources = s.sources;
-  std::vector<bool> used(s.materials.size(), false);
-  for (const uint16_t m : s.p.material)
-    used[m] = true;
+  const std::vector<bool> used = detail::materials_present(s);
   std::vector<int> used_materials;
   for (size_t m = 0; m < used.size(); ++m)
     if (used[m]) used_materials.push_back(static_cast<int>(m));
-  for (const Source& src : s.sources)
-    used_materials.push_back(src.material);
   const std::string problem =
       memory_problem(memory_need(c, static_cast<double>(s.n()), used_materials));
   if (!problem.empty()) throw StateFileError("the saved world " + problem);

@@ -206,6 +206,15 @@ size_t remove_particles_inside_body(WorldState& s, size_t k) {
   return removed;
 }
 
+std::vector<bool> materials_present(const WorldState& s) {
+  std::vector<bool> used(s.nmat(), false);
+  for (const uint16_t m : s.p.material)
+    used[m] = true;
+  for (const Source& src : s.sources)
+    used[static_cast<size_t>(src.material)] = true;
+  return used;
+}
+
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
   // Ids are unique, so every particle writes its own slot: chunks are independent.
@@ -418,11 +427,7 @@ int choose_substeps(const WorldState& s) {
   for (size_t i = 0; i < s.n(); ++i)
     v2 = std::max(v2, s.p.vx[i] * s.p.vx[i] + s.p.vy[i] * s.p.vy[i]);
   float wave = 0;
-  std::vector<bool> used(s.nmat(), false);
-  for (size_t i = 0; i < s.n(); ++i)
-    used[s.p.material[i]] = true;
-  for (const Source& src : s.sources)
-    used[src.material] = true;
+  const std::vector<bool> used = materials_present(s);
   for (size_t m = 0; m < s.nmat(); ++m) {
     if (!used[m]) continue;
     const Material& mat = s.materials[m];
@@ -689,6 +694,13 @@ void World::set_particle_cap(int64_t cap) {
 void World::set_threads(int threads) {
   state_->pool = std::make_unique<ThreadPool>(threads);
   state_->threads = state_->pool->size();
+}
+std::vector<int> World::materials_in_use() const {
+  const std::vector<bool> used = detail::materials_present(*state_);
+  std::vector<int> out;
+  for (size_t m = 0; m < used.size(); ++m)
+    if (used[m]) out.push_back(static_cast<int>(m));
+  return out;
 }
 int World::threads() const {
   return state_->threads;

@@ -221,20 +221,9 @@ inline void for_each_candidate_range(const WorldState& s, size_t i, Fn&& fn) {
   s.grid.for_each_neighbour_range(s.grid.particle_cell(i), fn);
 }
 
-// Calls fn(j, dx, dy, r2) for every particle j != i within h of particle i,
-// with (dx, dy) = x_j - x_i, reading positions from px, py.
-template <class Fn>
-inline void for_each_neighbour(const WorldState& s, const float* px, const float* py, size_t i,
-                               float h2, Fn&& fn) {
-  const float xi = px[i], yi = py[i];
-  s.grid.for_each_neighbour_range(s.grid.particle_cell(i), [&](uint32_t begin, uint32_t end) {
-    for (uint32_t j = begin; j < end; ++j) {
-      const float dx = px[j] - xi, dy = py[j] - yi;
-      const float r2 = dx * dx + dy * dy;
-      if (r2 < h2 && j != i) fn(j, dx, dy, r2);
-    }
-  });
-}
+// Which materials are in use, by particles or by sources (a source's material
+// counts before it emits): the one place this is worked out.
+std::vector<bool> materials_present(const WorldState& s);
 
 // The stages, one file each (src/sim/<stage>.cpp).
 void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
