@@ -28,7 +28,6 @@ struct RunOptions {
   bool quiet = false;
 };
 
-
 // Checks that an output path can be written before any work is done.
 bool writable(const std::string& path, const char* flag) {
   if (path.empty()) return true;
