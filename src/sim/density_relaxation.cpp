@@ -114,7 +114,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   const float dt2 = dt * dt;
   const size_t nm = s.nmat();
   // Far-away padding: a padded lane is never within h of anything.
-  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, 1e30f}, {&s.p.y, &s.pad_y, 1e30f}});
+  padded_copies(s.threads_pool(),
+                {{&s.p.x, &s.pad_x, kPaddingPosition}, {&s.p.y, &s.pad_y, kPaddingPosition}});
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
   const uint16_t* mat = s.p.material.data();
@@ -184,7 +185,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   });
 
   // Pass 2: the displacements, each pair once.
-  const float coincident = 1e-6f * h;
+  const float coincident = kCoincidentFraction * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
   const vfloat half_dt2v = simd::splat(0.5f * dt2);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);

@@ -88,7 +88,7 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
 
   float* disp_x = s.disp_x.data();
   float* disp_y = s.disp_y.data();
-  const float coincident = 1e-6f * h;
+  const float coincident = kCoincidentFraction * h;
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];

@@ -114,7 +114,8 @@ void relax_springs(WorldState& s, float dt) {
   const std::vector<int> cut = row_chunks(g);
   const size_t chunks = cut.size() - 1;
   std::vector<size_t> chunk_total(chunks, 0);
-  padded_copies(s.threads_pool(), {{&p.x, &s.pad_x, 1e30f}, {&p.y, &s.pad_y, 1e30f}});
+  padded_copies(s.threads_pool(),
+                {{&p.x, &s.pad_x, kPaddingPosition}, {&p.y, &s.pad_y, kPaddingPosition}});
   const float* x = s.pad_x.data();
   const float* y = s.pad_y.data();
 
@@ -224,13 +225,13 @@ void relax_springs(WorldState& s, float dt) {
               }
               // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
               // x_i -= D/2, x_j += D/2
-              const vfloat inv_r = 1.0f / simd::max(r, simd::splat(1e-6f * h));
+              const vfloat inv_r = 1.0f / simd::max(r, simd::splat(kCoincidentFraction * h));
               vfloat ux = dx * inv_r, uy = dy * inv_r;
               const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
-              if (simd::any(kept & (r <= simd::splat(1e-6f * h)))) {
+              if (simd::any(kept & (r <= simd::splat(kCoincidentFraction * h)))) {
                 // Rare: particles on top of each other get a fixed pair direction.
                 for (int l = 0; l < simd::kLanes; ++l) {
-                  if (!kept[l] || r[l] > 1e-6f * h) continue;
+                  if (!kept[l] || r[l] > kCoincidentFraction * h) continue;
                   const Vec2 u = coincident_direction(a, static_cast<uint32_t>(partner[l]));
                   ux[l] = u.x;
                   uy[l] = u.y;

@@ -57,8 +57,8 @@ void viscosity_impulses(WorldState& s, float dt) {
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const size_t nm = s.nmat();
   // Positions padded far away: a padded lane is never within h.
-  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, 1e30f},
-                                   {&s.p.y, &s.pad_y, 1e30f},
+  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, kPaddingPosition},
+                                   {&s.p.y, &s.pad_y, kPaddingPosition},
                                    {&s.p.vx, &s.pad_vx, 0.0f},
                                    {&s.p.vy, &s.pad_vy, 0.0f}});
   const float* x = s.pad_x.data();

@@ -215,6 +215,45 @@ std::vector<bool> materials_present(const WorldState& s) {
   return used;
 }
 
+bool ids_due_for_compaction(const WorldState& s) {
+  return s.next_id > 2 * static_cast<uint64_t>(s.n()) + kIdSlack;
+}
+
+void compact_ids(WorldState& s) {
+  // The live ids, renumbered 0, 1, ... in their order: a pair's order, and so
+  // every row's owner (its lower id), is kept.
+  std::vector<bool> alive(s.next_id, false);
+  for (const uint32_t id : s.p.id)
+    alive[id] = true;
+  std::vector<uint32_t> new_id(s.next_id, kNoIndex);
+  uint32_t next = 0;
+  for (uint32_t id = 0; id < s.next_id; ++id)
+    if (alive[id]) new_id[id] = next++;
+  for (uint32_t& id : s.p.id)
+    id = new_id[id];
+  s.next_id = next;
+  rebuild_id_index(s);
+  if (s.springs.ids() == 0) return;  // no spring rows: a world without springs
+  const Springs::Flat old_rows = s.springs.flatten();
+  Springs::Flat rows;
+  rows.count.assign(next, 0);
+  size_t at = 0;
+  for (uint32_t owner = 0; owner < old_rows.count.size() && owner < new_id.size(); ++owner) {
+    for (uint32_t k = 0; k < old_rows.count[owner]; ++k, ++at) {
+      const uint32_t partner = old_rows.partner[at];
+      // A spring to a particle that is gone would be dropped at its next
+      // adjustment; it is dropped now.
+      if (new_id[owner] == kNoIndex || partner >= new_id.size() || new_id[partner] == kNoIndex)
+        continue;
+      ++rows.count[new_id[owner]];
+      rows.partner.push_back(new_id[partner]);
+      rows.rest.push_back(old_rows.rest[at]);
+    }
+  }
+  s.springs.assign(rows);
+  extend_spring_rows(s);
+}
+
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
   // Ids are unique, so every particle writes its own slot: chunks are independent.
@@ -531,6 +570,7 @@ bool substep(WorldState& s, float dt) {
 void World::step() {
   WorldState& s = *state_;
   if (s.failed) return;
+  if (detail::ids_due_for_compaction(s)) detail::compact_ids(s);
   const int n = choose_substeps(s);
   const float dt = s.settings.time_step / static_cast<float>(n);
   // Box2D is rebuilt from the body states every step (body_engine.hpp says why).

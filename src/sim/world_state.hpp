@@ -204,6 +204,13 @@ inline float friction_per_substep(float mu, float dt) {
   return 1.0f - std::pow(1.0f - mu, dt / kFrictionTimeUnit);
 }
 
+// Two particles nearer than this fraction of h are coincident: their pair
+// direction is undefined and coincident_direction gives one.
+constexpr float kCoincidentFraction = 1e-6f;
+// The coordinate of a padded lane past the end of a candidate range
+// (padded_copies): never within h of a particle.
+constexpr float kPaddingPosition = 1e30f;
+
 // A fixed direction for a pair of coincident particles, antisymmetric in the
 // pair, so that a pass can still push them apart deterministically.
 inline Vec2 coincident_direction(uint32_t id_i, uint32_t id_j) {
@@ -220,6 +227,17 @@ template <class Fn>
 inline void for_each_candidate_range(const WorldState& s, size_t i, Fn&& fn) {
   s.grid.for_each_neighbour_range(s.grid.particle_cell(i), fn);
 }
+
+// Ids are never reused, so the id index and the spring rows, both indexed by
+// id, grow with every particle ever made, and a long session with a source
+// would run out of 32-bit ids. Once the ids issued pass twice the particles
+// alive plus kIdSlack, compact_ids renumbers the live ones 0, 1, ... in their
+// order (World::step, before its substeps), and the springs follow. Ids are
+// therefore stable between compactions, which only worlds whose particles
+// are removed (drains, lifetimes, the sandbox's eraser) ever reach.
+constexpr uint64_t kIdSlack = 65536;
+bool ids_due_for_compaction(const WorldState& s);
+void compact_ids(WorldState& s);
 
 // Which materials are in use, by particles or by sources (a source's material
 // counts before it emits): the one place this is worked out.
