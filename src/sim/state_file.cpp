@@ -418,12 +418,8 @@ void check_memory(const detail::WorldState& s) {
   c.settings = s.settings;
   c.materials = s.materials;
   c.sources = s.sources;
-  const std::vector<bool> used = detail::materials_present(s);
-  std::vector<int> used_materials;
-  for (size_t m = 0; m < used.size(); ++m)
-    if (used[m]) used_materials.push_back(static_cast<int>(m));
-  const std::string problem =
-      memory_problem(memory_need(c, static_cast<double>(s.n()), used_materials));
+  const std::string problem = memory_problem(
+      memory_need(c, static_cast<double>(s.n()), detail::material_indices_in_use(s)));
   if (!problem.empty()) throw StateFileError("the saved world " + problem);
 }
 

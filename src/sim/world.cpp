@@ -254,6 +254,14 @@ void compact_ids(WorldState& s) {
   extend_spring_rows(s);
 }
 
+std::vector<int> material_indices_in_use(const WorldState& s) {
+  const std::vector<bool> used = materials_present(s);
+  std::vector<int> out;
+  for (size_t m = 0; m < used.size(); ++m)
+    if (used[m]) out.push_back(static_cast<int>(m));
+  return out;
+}
+
 void rebuild_id_index(WorldState& s) {
   s.index_of_id.assign(s.next_id, kNoIndex);
   // Ids are unique, so every particle writes its own slot: chunks are independent.
@@ -736,11 +744,7 @@ void World::set_threads(int threads) {
   state_->threads = state_->pool->size();
 }
 std::vector<int> World::materials_in_use() const {
-  const std::vector<bool> used = detail::materials_present(*state_);
-  std::vector<int> out;
-  for (size_t m = 0; m < used.size(); ++m)
-    if (used[m]) out.push_back(static_cast<int>(m));
-  return out;
+  return detail::material_indices_in_use(*state_);
 }
 int World::threads() const {
   return state_->threads;

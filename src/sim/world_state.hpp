@@ -242,6 +242,8 @@ void compact_ids(WorldState& s);
 // Which materials are in use, by particles or by sources (a source's material
 // counts before it emits): the one place this is worked out.
 std::vector<bool> materials_present(const WorldState& s);
+// The same as ascending material indices.
+std::vector<int> material_indices_in_use(const WorldState& s);
 
 // The stages, one file each (src/sim/<stage>.cpp).
 void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
