@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "ooze/scene.hpp"
 #include "test_support.hpp"
@@ -79,6 +80,41 @@ TEST(FluidBehaviour, HigherViscositySpreadsADropMoreSlowly) {
   EXPECT_GT(water, 0.8f);             // the 0.4 m block did spread
   EXPECT_LT(viscous, water);          // a more viscous one less
   EXPECT_LT(honey, viscous - 0.15f);  // and a honey-like one much less
+}
+
+// How fast a shear wave dies: a 1.2 x 0.6 m block in zero gravity moving at
+// vx = sin(2 pi y / 0.6) m/s, with only the linear viscosity; the rate at which
+// its kinetic energy falls over 0.2 s.
+double shear_decay_rate(float smoothing_ratio) {
+  WorldConfig c = make_config(2.0f, 2.0f, {0, 0});
+  c.settings.h = smoothing_ratio * c.settings.spacing;
+  c.materials[0].viscosity_linear = 0.1f;
+  c.materials[0].viscosity_quadratic = 0.0f;
+  const float bottom = 0.7f, height = 0.6f;
+  add_rectangle(c, 0, 0.4f, bottom, 1.6f, bottom + height);
+  for (ParticleInit& p : c.particles)
+    p.velocity = {std::sin(2 * 3.14159265f * (p.position.y - bottom) / height), 0};
+  World w(c);
+  auto kinetic = [&] {
+    double e = 0;
+    for (size_t i = 0; i < w.particle_count(); ++i)
+      e += w.vx()[i] * w.vx()[i] + w.vy()[i] * w.vy()[i];
+    return e;
+  };
+  const double start = kinetic();
+  run_seconds(w, 0.2);
+  EXPECT_FALSE(w.failed());
+  return -std::log(kinetic() / start) / w.time();
+}
+
+// Alg. 5's impulses are summed over the neighbours, so per pair unscaled a
+// neighbourhood of 60 (h = 4.4 spacings) is 1.7 times as viscous as one of
+// 24 (h = 3); the solver scales sigma and beta by the lattice moments of the
+// impulse so a material's viscosity does not depend on it.
+TEST(FluidBehaviour, ViscosityDoesNotDependOnTheNeighbourCount) {
+  const double few = shear_decay_rate(3.0f), many = shear_decay_rate(4.4f);
+  EXPECT_GT(few, 0.5);  // the wave does die
+  EXPECT_NEAR(many / few, 1.0, 0.15) << few << " against " << many << " per second";
 }
 
 TEST(FluidBehaviour, TwoFluidsTurnOver) {

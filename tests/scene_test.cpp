@@ -196,8 +196,8 @@ TEST(SceneLoad, DefaultsAndNameFromOrigin) {
   EXPECT_FLOAT_EQ(w.gravity.x, 0.0f);
   EXPECT_FLOAT_EQ(w.gravity.y, -9.81f);
   EXPECT_FLOAT_EQ(w.time_step, 1.0f / 60.0f);
-  EXPECT_FLOAT_EQ(w.h, 0.06f);
-  EXPECT_FLOAT_EQ(w.spacing, 0.02f);  // h / 3
+  EXPECT_FLOAT_EQ(w.spacing, 0.02f);
+  EXPECT_FLOAT_EQ(w.h, kDefaultSmoothingRatio * 0.02f);
   EXPECT_EQ(w.particle_cap, 1000000);
   EXPECT_EQ(w.seed, 1u);
   EXPECT_FLOAT_EQ(w.blowup_speed, 100.0f);
@@ -480,7 +480,7 @@ TEST(SceneErrors, ADomainTooSmallOrTooLargeForH) {
   EXPECT_EQ(error_of(minimal(), {"h=1.5"}),
             "--set h=1.5: h: must be at most half the domain's smaller side (1), got 1.5");
   // 3e5 m at h = 0.06 would be a grid of 1.7e8 cells (5 GB, 100 s a step).
-  const std::string wide = error_of(minimal(), {"domain.width=3e5"});
+  const std::string wide = error_of(minimal(), {"h=0.06", "domain.width=3e5"});
   EXPECT_NE(wide.find("domain: is too large for h = 0.06"), std::string::npos) << wide;
   EXPECT_NE(error_of(minimal(), {"domain.width=1e12"}).find("is too large"), std::string::npos);
 }
@@ -1000,7 +1000,7 @@ TEST(SceneFiles, LoadsAFileWithOverridesAndReportsItsPath) {
   }
   const Scene s = load_scene(path, {"h=0.1"});
   EXPECT_EQ(s.name, "ooze_scene_test_tank");
-  EXPECT_FLOAT_EQ(s.config.settings.spacing, 0.1f / 3.0f);  // h / 3
+  EXPECT_FLOAT_EQ(s.config.settings.spacing, 0.1f / kDefaultSmoothingRatio);
   std::filesystem::remove(path);
 }
 

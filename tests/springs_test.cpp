@@ -59,8 +59,9 @@ struct Dent {
 };
 
 // Pushes down on the middle of a settled block's top, lets go, and measures.
-Dent push_dent(const std::string& material) {
+Dent push_dent(const std::string& material, float smoothing_ratio = kDefaultSmoothingRatio) {
   WorldConfig c = make_config(2.0f, 1.0f);
+  c.settings.h = smoothing_ratio * c.settings.spacing;
   add_rectangle(c, material_index(material), 0.6f, 0.0f, 1.4f, 0.3f);
   World w(c);
   run_seconds(w, 0.5);
@@ -86,6 +87,17 @@ TEST(Springs, ClayKeepsItsDentJellyDoesNot) {
   EXPECT_GT(jelly.made, 0.03f);
   EXPECT_GT(clay.kept, 0.5f * clay.made);    // clay flowed: most of the dent stays
   EXPECT_LT(jelly.kept, 0.2f * jelly.made);  // jelly springs back
+}
+
+// spring_stiffness is a modulus (m^2/s^2): the solver divides it by the rest
+// lattice's sum_j (1 - q_j) r_j^2, so jelly is as stiff with 60 neighbours
+// (h = 4.4 spacings) as with 24 (h = 3). Per pair unscaled, the larger
+// neighbourhood would be 4.6 times stiffer and dent about half as far.
+TEST(Springs, JellyIsAsStiffWhateverTheNeighbourCount) {
+  const Dent few = push_dent("jelly", 3.0f);
+  const Dent many = push_dent("jelly", 4.4f);
+  EXPECT_GT(few.made, 0.03f);
+  EXPECT_NEAR(many.made / few.made, 1.0, 0.2) << few.made << " against " << many.made;
 }
 
 }  // namespace

@@ -41,11 +41,16 @@ struct Material {
 
   // Viscosity impulses (Alg. 5). Linear term sigma = viscosity_linear / h^2
   // (viscosity_linear in m^2/s, a kinematic viscosity), quadratic term
-  // beta = viscosity_quadratic / h (viscosity_quadratic dimensionless).
+  // beta = viscosity_quadratic / h (viscosity_quadratic dimensionless), each
+  // scaled by the lattice moment of its impulse at h = 3 spacings over the one
+  // at the scene's ratio, so more neighbours do not make a fluid thicker.
   float viscosity_linear = 0.0005f;
   float viscosity_quadratic = 0.05f;
 
-  // Springs (Alg. 3 and 4). spring_stiffness k_spring in 1/s^2.
+  // Springs (Alg. 3 and 4). spring_stiffness in m^2/s^2, like stiffness: about
+  // the square of the elastic wave speed. The solver's k_spring of Alg. 3 is
+  // 2 spring_stiffness / sum_j (1 - q_j) r_j^2 over the rest lattice, so the
+  // material is as stiff at any h and spacing (MODEL.md section 6).
   SpringMode springs = SpringMode::kNone;
   float spring_stiffness = 0.0f;
   // Plasticity (5.2): yield ratio gamma (dimensionless, tolerated deformation as a

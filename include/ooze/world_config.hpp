@@ -150,8 +150,8 @@ struct WorldSettings {
   float width = 3.0f;  // domain [0, width] x [0, height], m
   float height = 2.0f;
   Vec2 gravity{0.0f, -9.81f};                  // m/s^2
-  float h = 0.06f;                             // interaction radius, m
-  float spacing = h / kDefaultSmoothingRatio;  // rest particle spacing, m (28 neighbours)
+  float spacing = 0.02f;                       // rest particle spacing, m
+  float h = kDefaultSmoothingRatio * spacing;  // interaction radius, m (24 neighbours)
   float time_step = 1.0f / 60.0f;              // s per step (a frame)
   SubstepPolicy substeps;
   RelaxationPolicy relaxation;
@@ -187,6 +187,9 @@ struct WorldConfig {
   int threads = 0;  // 0 = all hardware threads; never changes results
 };
 
+// Sum of (1 - q)^a q^b, q = r / h, over the points of a square lattice of the
+// given spacing within h, the point at the origin excluded.
+float lattice_moment(float h, float spacing, int power_of_one_minus_q, int power_of_q);
 // Sum of the Clavet density kernel (1 - r/h)^2 over a square lattice of the given
 // spacing, the particle itself excluded: the rest density rho0 of the paper (Alg. 2).
 float lattice_density(float h, float spacing);

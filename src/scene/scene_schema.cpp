@@ -150,17 +150,19 @@ class SceneReader {
 
     // Whichever of h and spacing a scene leaves out follows the other at the
     // solver's default ratio, so one key changes the resolution.
-    double h = 0.06;  // WorldSettings' default, as a double: the lattice is filled in doubles
+    // WorldSettings' default spacing, as a double: the lattice is filled in doubles.
+    spacing_ = 0.02;
+    double h = kDefaultSmoothingRatio * spacing_;
     bool h_ok = true;
     if (top.get("h")) {
       const auto value = top.number("h", Range::positive());
       h_ok = value.has_value();
       if (value) h = *value;
+      spacing_ = h / kDefaultSmoothingRatio;
     } else if (top.get("spacing")) {
       if (const auto s = top.number("spacing", Range::positive())) h = kDefaultSmoothingRatio * *s;
     }
     settings().h = static_cast<float>(h);
-    spacing_ = h / kDefaultSmoothingRatio;
     spacing_ok_ = h_ok;
     if (top.get("spacing")) {
       const auto s = top.number("spacing", Range::positive());

@@ -64,7 +64,7 @@ Material make_slime() {
   m.viscosity_linear = 0.01f;
   m.viscosity_quadratic = 0.2f;
   m.springs = SpringMode::kPlastic;
-  m.spring_stiffness = 1500.0f;
+  m.spring_stiffness = 7.27f;
   m.yield_stretch = 0.1f;
   m.yield_compress = 0.1f;
   m.plasticity_stretch = 4.0f;
@@ -85,7 +85,7 @@ Material make_jelly() {
   m.viscosity_linear = 0.01f;
   m.viscosity_quadratic = 0.2f;
   m.springs = SpringMode::kElastic;
-  m.spring_stiffness = 40000.0f;
+  m.spring_stiffness = 194.0f;
   m.tear_ratio = 0.0f;
   m.friction = 0.3f;
   return m;
@@ -102,27 +102,13 @@ Material make_clay() {
   m.viscosity_linear = 0.02f;
   m.viscosity_quadratic = 0.5f;
   m.springs = SpringMode::kPlastic;
-  m.spring_stiffness = 8000.0f;
+  m.spring_stiffness = 38.8f;
   m.yield_stretch = 0.04f;
   m.yield_compress = 0.04f;
   m.plasticity_stretch = 30.0f;
   m.plasticity_compress = 30.0f;
   m.friction = 0.8f;
   return m;
-}
-
-// Sums f(r / h) over the points of a square lattice of the given spacing within h.
-template <class F>
-float lattice_sum(float h, float spacing, F f) {
-  const int reach = static_cast<int>(std::ceil(h / spacing));
-  double sum = 0;
-  for (int j = -reach; j <= reach; ++j)
-    for (int i = -reach; i <= reach; ++i) {
-      if (i == 0 && j == 0) continue;
-      const double r = spacing * std::sqrt(static_cast<double>(i * i + j * j));
-      if (r < h) sum += f(1.0 - r / h);
-    }
-  return static_cast<float>(sum);
 }
 
 }  // namespace
@@ -140,16 +126,34 @@ const Material* find_builtin_material(const std::string& name) {
   return nullptr;
 }
 
+float lattice_moment(float h, float spacing, int power_of_one_minus_q, int power_of_q) {
+  const int reach = static_cast<int>(std::ceil(h / spacing));
+  double sum = 0;
+  for (int j = -reach; j <= reach; ++j)
+    for (int i = -reach; i <= reach; ++i) {
+      if (i == 0 && j == 0) continue;
+      const double q = spacing * std::sqrt(static_cast<double>(i * i + j * j)) / h;
+      if (q >= 1) continue;
+      double term = 1;
+      for (int k = 0; k < power_of_one_minus_q; ++k)
+        term *= 1.0 - q;
+      for (int k = 0; k < power_of_q; ++k)
+        term *= q;
+      sum += term;
+    }
+  return static_cast<float>(sum);
+}
+
 float lattice_density(float h, float spacing) {
-  return lattice_sum(h, spacing, [](double a) { return a * a; });
+  return lattice_moment(h, spacing, 2, 0);
 }
 
 float lattice_near_density(float h, float spacing) {
-  return lattice_sum(h, spacing, [](double a) { return a * a * a; });
+  return lattice_moment(h, spacing, 3, 0);
 }
 
 int lattice_neighbour_count(float h, float spacing) {
-  return static_cast<int>(lattice_sum(h, spacing, [](double) { return 1.0; }) + 0.5f);
+  return static_cast<int>(lattice_moment(h, spacing, 0, 0) + 0.5f);
 }
 
 }  // namespace ooze

@@ -21,8 +21,8 @@ namespace ooze {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-constexpr uint32_t kVersion = 4;  // 2: rigid bodies; 3: springs stored once, by owner id;
-                                  // 4: the relaxation policy
+constexpr uint32_t kVersion = 5;  // 2: rigid bodies; 3: springs stored once, by owner id;
+                                  // 4: the relaxation policy; 5: spring stiffness in m^2/s^2
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {

@@ -70,6 +70,27 @@ float near_balance(float tension) {
   return 0.38f + 0.2f * (1.0f - tension);
 }
 
+namespace {
+
+// Alg. 5's impulse on a pair, dt (1 - q) (sigma u + beta u^2), summed over a
+// sheared neighbourhood (u = rate r) gives a stress that grows with
+// sum (1 - q) q^2 for sigma and sum (1 - q) q^3 for beta: twice as many
+// neighbours, nearly twice as thick. The materials' viscosities were set at
+// h = 3 spacings; these factors keep them at any ratio.
+struct NeighbourhoodScales {
+  float linear_viscosity = 1, quadratic_viscosity = 1;
+};
+
+constexpr float kViscosityReferenceRatio = 3.0f;
+
+NeighbourhoodScales neighbourhood_scales(float h, float spacing) {
+  const float r = kViscosityReferenceRatio;
+  return {lattice_moment(r, 1, 1, 2) / lattice_moment(h, spacing, 1, 2),
+          lattice_moment(r, 1, 1, 3) / lattice_moment(h, spacing, 1, 3)};
+}
+
+}  // namespace
+
 void rebuild_derived(WorldState& s) {
   const WorldSettings& set = s.settings;
   const float h = set.h;
@@ -77,6 +98,10 @@ void rebuild_derived(WorldState& s) {
   s.rest_near_density = lattice_near_density(h, set.spacing);
   s.rest_neighbours = lattice_neighbour_count(h, set.spacing);
   s.collision_radius = 0.5f * set.spacing;
+  const NeighbourhoodScales ratios = neighbourhood_scales(h, set.spacing);
+  // Alg. 3 moves a pair by dt^2 k_spring (1 - q) (L - r): under a strain e a
+  // particle feels k_spring sum_j (1 - q_j) r_j^2 e, half from each end.
+  const float spring_moment = h * h * lattice_moment(h, set.spacing, 1, 2);
   const size_t nm = s.nmat();
   s.mc.resize(nm);
   s.any_springs = false;
@@ -97,10 +122,10 @@ void rebuild_derived(WorldState& s) {
     // rho0 is a free parameter (10 in its section 7.3); this is how we choose it.
     c.rho0 = s.rest_density + near_balance(std::clamp(m.surface_tension, 0.0f, 1.0f)) *
                                   (c.k > 0 ? c.k_near / c.k : 0.0f) * s.rest_near_density;
-    c.sigma = m.viscosity_linear / (h * h);
-    c.beta = m.viscosity_quadratic / h;
+    c.sigma = m.viscosity_linear / (h * h) * ratios.linear_viscosity;
+    c.beta = m.viscosity_quadratic / h * ratios.quadratic_viscosity;
     c.springs = m.springs;
-    c.k_spring = m.spring_stiffness;
+    c.k_spring = 2 * m.spring_stiffness / spring_moment;
     c.yield_stretch = m.yield_stretch;
     c.yield_compress = m.yield_compress;
     c.alpha_stretch = m.plasticity_stretch;
@@ -481,7 +506,7 @@ int choose_substeps(const WorldState& s) {
     if (!set.relaxation.normalised)
       wave = std::max(wave, std::sqrt(mat.stiffness + mat.near_stiffness));
     if (mat.springs != SpringMode::kNone)
-      wave = std::max(wave, set.h * std::sqrt(mat.spring_stiffness * 0.5f * s.rest_neighbours));
+      wave = std::max(wave, set.h * std::sqrt(s.mc[m].k_spring * 0.5f * s.rest_neighbours));
   }
   float source_speed = 0;
   for (const Source& src : s.sources)
