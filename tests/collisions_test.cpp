@@ -75,8 +75,9 @@ TEST(Collisions, WetFrictionSlowsSliding) {
 TEST(Collisions, StickinessHoldsParticlesUnderACeiling) {
   // Zero-gravity is not needed: with enough stickiness a film hangs from the ceiling
   // against gravity, and without it the film falls.
-  auto fallen = [](float stickiness) {
+  auto fallen = [](float stickiness, bool mirror_walls) {
     WorldConfig c = make_config(1.0f, 1.0f);
+    c.settings.mirror_walls = mirror_walls;
     c.materials[0].stickiness = stickiness;
     c.materials[0].stick_distance = 0.03f;
     const float s = c.settings.spacing;
@@ -89,8 +90,39 @@ TEST(Collisions, StickinessHoldsParticlesUnderACeiling) {
       count += w.y()[i] < 0.9f;
     return count;
   };
-  EXPECT_EQ(fallen(20000.0f), 0);
-  EXPECT_EQ(fallen(0.0f), 40);
+  EXPECT_EQ(fallen(20000.0f, false), 0);
+  EXPECT_EQ(fallen(0.0f, false), 40);
+  // Mirror walls only push: they hold fluid no more than a plain wall does.
+  EXPECT_EQ(fallen(20000.0f, true), 0);
+  EXPECT_EQ(fallen(0.0f, true), 40);
+}
+
+// Particles in the bottom two rows of a settled pool, over the mean of the
+// next four bands of two rows. Settled, a pool is denser at the floor only by
+// its own weight: g depth / c^2, 3% for 0.5 m of water at stiffness 150.
+double floor_layer_excess(bool mirror_walls) {
+  WorldConfig c = make_config(2.4f, 1.2f);
+  c.settings.mirror_walls = mirror_walls;
+  add_rectangle(c, 0, 0.0f, 0.0f, 2.4f, 0.5f);
+  World w(c);
+  run_seconds(w, 4.0);
+  EXPECT_FALSE(w.failed());
+  const float band = 2 * c.settings.spacing;
+  std::vector<int> count(5, 0);
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    const int k = static_cast<int>(w.y()[i] / band);
+    if (k < 5) ++count[k];
+  }
+  const double above = (count[1] + count[2] + count[3] + count[4]) / 4.0;
+  return count[0] / above - 1;
+}
+
+// Without images a particle by the floor misses the neighbours the floor cuts
+// off, the relaxation pulls it down, and the floor collects a packed layer
+// (docs/MODEL.md section 7).
+TEST(Collisions, MirrorWallsLeaveNoPackedLayerOnTheFloor) {
+  EXPECT_GT(floor_layer_excess(false), 0.2);
+  EXPECT_LT(floor_layer_excess(true), 0.1);
 }
 
 }  // namespace

@@ -6,8 +6,10 @@
 namespace ooze::test {
 namespace {
 
-uint64_t hash_after_steps(int threads, const std::string& material, int steps) {
+uint64_t hash_after_steps(int threads, const std::string& material, int steps,
+                          bool mirror_walls = false) {
   WorldConfig c = make_config(2.0f, 1.5f);
+  c.settings.mirror_walls = mirror_walls;
   // Enough particles for several parallel chunks of every pass.
   add_rectangle(c, material_index(material), 0.0f, 0.0f, 0.8f, 0.9f);
   add_rectangle(c, material_index("water"), 1.2f, 0.0f, 2.0f, 0.3f);
@@ -32,6 +34,13 @@ TEST_P(Determinism, SameStateHashFor1_2_3And8Threads) {
   EXPECT_EQ(hash_after_steps(2, GetParam(), 12), one);
   EXPECT_EQ(hash_after_steps(3, GetParam(), 12), one);
   EXPECT_EQ(hash_after_steps(8, GetParam(), 12), one);
+}
+
+TEST(Determinism, SameStateHashForAnyThreadCountWithMirrorWalls) {
+  const uint64_t one = hash_after_steps(1, "water", 12, true);
+  EXPECT_EQ(hash_after_steps(2, "water", 12, true), one);
+  EXPECT_EQ(hash_after_steps(3, "water", 12, true), one);
+  EXPECT_NE(hash_after_steps(1, "water", 12, false), one);  // and the walls do act
 }
 
 INSTANTIATE_TEST_SUITE_P(FluidAndSpringMaterials, Determinism,

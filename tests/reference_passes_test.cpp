@@ -65,6 +65,11 @@ TEST_P(ReferencePasses, ThePapersRelaxationMatchesTheScalarReference) {
   expect_relaxation_matches_the_reference(w);
 }
 
+TEST_P(ReferencePasses, RelaxationWithMirrorWallsMatchesTheScalarReference) {
+  World w = world_in_motion(GetParam(), 30, {"domain.mirror_walls=true"});
+  expect_relaxation_matches_the_reference(w);
+}
+
 TEST_P(ReferencePasses, ViscosityMatchesTheScalarReference) {
   World w = world_in_motion(GetParam(), 30);
   detail::WorldState& s = w.state();

@@ -103,6 +103,7 @@ TEST(SceneLoad, PoolLoadsWithHandCountedParticles) {
   EXPECT_FLOAT_EQ(w.height, 2.0f);
   EXPECT_FLOAT_EQ(w.wall_friction, 0.5f);
   EXPECT_FLOAT_EQ(w.wall_stickiness, -1.0f);
+  EXPECT_FALSE(w.mirror_walls);
   EXPECT_FLOAT_EQ(w.gravity.y, -9.81f);
   EXPECT_FLOAT_EQ(w.time_step, 0.01f);
   EXPECT_EQ(w.substeps.fixed, 0);
@@ -517,6 +518,14 @@ TEST(SceneErrors, SubstepsBeyondTheMostAStepMayTake) {
             "test.json:1:51: substeps: must be at most 10000, got 2000000000");
   EXPECT_EQ(error_of(minimal(R"("substeps": {"max": 20000})")),
             "test.json:1:59: substeps.max: must be at most 10000, got 20000");
+}
+
+TEST(SceneLoad, MirrorWallsAreADomainSetting) {
+  EXPECT_TRUE(parse_ok(minimal(), {"domain.mirror_walls=true"}).config.settings.mirror_walls);
+  EXPECT_NE(error_of(minimal(), {"domain.mirror_walls=1"})
+                .find("domain.mirror_walls: must be true or false"),
+            std::string::npos)
+      << error_of(minimal(), {"domain.mirror_walls=1"});
 }
 
 TEST(SceneErrors, RelaxationOutOfRange) {

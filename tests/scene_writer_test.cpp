@@ -288,6 +288,7 @@ void expect_same_state(const World& a, const World& b) {
   EXPECT_EQ(sa.seed, sb.seed);
   EXPECT_EQ(bits(sa.wall_friction), bits(sb.wall_friction));
   EXPECT_EQ(bits(sa.wall_stickiness), bits(sb.wall_stickiness));
+  EXPECT_EQ(sa.mirror_walls, sb.mirror_walls);
   EXPECT_EQ(bits(sa.blowup_speed), bits(sb.blowup_speed));
 
   ASSERT_EQ(a.materials().size(), b.materials().size());

@@ -13,6 +13,7 @@ namespace {
 
 WorldConfig busy_config() {
   WorldConfig c = make_config(2.0f, 1.5f);
+  c.settings.mirror_walls = true;
   add_rectangle(c, material_index("water"), 0.0f, 0.0f, 0.5f, 0.6f);
   add_rectangle(c, material_index("slime"), 1.2f, 0.0f, 1.5f, 0.4f);
   Source src;

@@ -159,7 +159,10 @@ struct WorldSettings {
   uint64_t seed = 1;
   float wall_friction = -1.0f;    // < 0: use each material's friction
   float wall_stickiness = -1.0f;  // < 0: use each material's stickiness
-  float blowup_speed = 100.0f;    // m/s; a faster particle stops the run as a blow-up
+  // The relaxation sees beyond each wall the mirror images of the fluid, so a
+  // particle by a wall has a whole neighbourhood (docs/MODEL.md section 7).
+  bool mirror_walls = false;
+  float blowup_speed = 100.0f;  // m/s; a faster particle stops the run as a blow-up
 };
 
 struct ParticleInit {

@@ -124,7 +124,8 @@ class SceneReader {
   void read_domain(ObjectReader& top) {
     const Json* v = top.require("domain");
     if (!v) return;
-    ObjectReader d(values_, *v, "domain", {"width", "height", "friction", "stickiness"});
+    ObjectReader d(values_, *v, "domain",
+                   {"width", "height", "friction", "stickiness", "mirror_walls"});
     const auto width = d.required_number("width", Range::positive());
     const auto height = d.required_number("height", Range::positive());
     if (width) settings().width = static_cast<float>(*width);
@@ -138,6 +139,7 @@ class SceneReader {
       settings().wall_friction = static_cast<float>(*f);
     if (auto s = d.number("stickiness", Range::non_negative()))
       settings().wall_stickiness = static_cast<float>(*s);
+    if (auto m = d.boolean("mirror_walls")) settings().mirror_walls = *m;
     d.finish();
   }
 

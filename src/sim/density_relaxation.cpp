@@ -132,6 +132,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   find_body_boundaries(s);
   // Without bodies the boundary arrays stay empty (find_body_boundaries).
   const bool near_bodies = !s.boundary_body.empty();
+  const bool mirror_walls = s.settings.mirror_walls;
   s.boundary_push_x.resize(near_bodies ? n : 0);
   s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
@@ -180,6 +181,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
         rho_i += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
         rho_near_i += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
       }
+      if (mirror_walls && near_a_wall(s.settings, x[i], y[i]))
+        add_wall_images(s, i, x, y, &rho_i, &rho_near_i);
       pass_pressures(i, s.mc[mat[i]], rho_i, rho_near_i, &pressure[i], &pressure_near[i]);
     }
   });
@@ -253,6 +256,11 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
         s.boundary_push_y[i] = d * s.boundary_ny[i];
         dx_sum += s.boundary_push_x[i];
         dy_sum += s.boundary_push_y[i];
+      }
+      if (mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
+        const Vec2 push = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
+        dx_sum += push.x;
+        dy_sum += push.y;
       }
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;

@@ -47,6 +47,7 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
   find_body_boundaries(s);
   // Without bodies the boundary arrays stay empty (find_body_boundaries).
   const bool near_bodies = !s.boundary_body.empty();
+  const bool mirror_walls = s.settings.mirror_walls;
   s.boundary_push_x.resize(near_bodies ? n : 0);
   s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
@@ -75,6 +76,8 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
         rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
         rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
       }
+      if (mirror_walls && near_a_wall(s.settings, x[i], y[i]))
+        add_wall_images(s, i, x, y, &rho, &rho_near);
       const MaterialConstants& m = s.mc[mat[i]];
       // The first iteration's normalisation (RelaxationPolicy)
       const float scale =
@@ -140,6 +143,11 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
         s.boundary_push_y[i] = d * s.boundary_ny[i];
         dx_sum += s.boundary_push_x[i];
         dy_sum += s.boundary_push_y[i];
+      }
+      if (mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
+        const Vec2 push = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
+        dx_sum += push.x;
+        dy_sum += push.y;
       }
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;

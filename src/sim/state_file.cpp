@@ -22,7 +22,8 @@ namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
 constexpr uint32_t kVersion = 5;  // 2: rigid bodies; 3: springs stored once, by owner id;
-                                  // 4: the relaxation policy; 5: spring stiffness in m^2/s^2
+                                  // 4: the relaxation policy; 5: spring stiffness in m^2/s^2,
+                                  // mirror walls
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {
@@ -229,6 +230,9 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);
   ar.scalar(set.wall_stickiness);
+  uint8_t mirror_walls = set.mirror_walls ? 1 : 0;
+  ar.scalar(mirror_walls);
+  set.mirror_walls = mirror_walls != 0;
   ar.scalar(set.blowup_speed);
   ar.count(s.materials);
   for (Material& m : s.materials)

@@ -268,10 +268,18 @@ void relaxation_displacements(WorldState& s, float dt,
 bool fill_padded_masses(WorldState& s);                            // density_relaxation.cpp
 void relaxation_displacements_reference(WorldState& s, float dt);  // *_reference.cpp
 void build_boundary_table(WorldState& s);                          // body_boundary.cpp
-void find_body_boundaries(WorldState& s);                          // body_boundary.cpp
-void apply_boundary_reactions(WorldState& s, float dt);            // body_boundary.cpp
-void couple_bodies(WorldState& s, float dt);                       // body_coupling.cpp
-void resolve_collisions(WorldState& s, float dt);                  // collisions.cpp
+// The domain walls as mirrors (WorldSettings::mirror_walls): the kernel sums
+// of the images of a particle's neighbours added to its density and
+// near-density, and their push (wall_boundary.cpp).
+bool near_a_wall(const WorldSettings& set, float x, float y);
+void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
+                     float* rho_near);
+Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
+                     const float* pressure, const float* pressure_near, float dt2);
+void find_body_boundaries(WorldState& s);                // body_boundary.cpp
+void apply_boundary_reactions(WorldState& s, float dt);  // body_boundary.cpp
+void couple_bodies(WorldState& s, float dt);             // body_coupling.cpp
+void resolve_collisions(WorldState& s, float dt);        // collisions.cpp
 // x += disp and corr += disp: the position corrections of springs, relaxation
 // and collisions are summed apart from the positions, so that the velocity
 // update v = (x - x_prev) / dt can be done as v = v_predicted + corr / dt. The

@@ -1,0 +1,107 @@
+// The domain's walls seen by the relaxation as mirrors (docs/MODEL.md
+// section 7): a particle within h of a wall has, beyond it, the mirror images
+// of its neighbours (and of itself), as if the fluid went on reflected.
+//
+// Without them, a particle within h of a wall is missing the neighbours the
+// wall cuts off: its density is low, the relaxation pulls it towards the wall,
+// and the floor collects a layer packed well above the fluid's density. With
+// them, each image j' of a neighbour j (reflected in one wall, or in two near
+// a corner) adds its kernel to the density and near-density of i (Alg. 2
+// lines 8-9) and pushes i as the pair (i, j') would (line 18, with j's
+// pressures and mass), when the pair pushes: an image that attracted would
+// make every wall wet, where Clavet's walls hold fluid only by stickiness.
+// Only where there is fluid is there an image, so a free surface meeting a
+// wall stays free. The walls are fixed: the image's share of the push goes
+// nowhere. WorldSettings::mirror_walls turns this on.
+#include <cmath>
+
+#include "world_state.hpp"
+
+namespace ooze::detail {
+
+namespace {
+
+// The reflections that can bring an image within h of a particle at (x, y):
+// in the walls it is closer than h to, and in both of two such walls.
+struct Mirrors {
+  int count = 0;
+  float sx[3], ox[3], sy[3], oy[3];  // image = (sx x + ox, sy y + oy)
+  Mirrors(const WorldSettings& set, float x, float y) {
+    const float h = set.h;
+    float mx = 1, cx = 0, my = 1, cy = 0;
+    const bool near_x = x < h || set.width - x < h, near_y = y < h || set.height - y < h;
+    if (near_x) {
+      mx = -1;
+      cx = x < h ? 0.0f : 2 * set.width;
+      add(mx, cx, 1, 0);
+    }
+    if (near_y) {
+      my = -1;
+      cy = y < h ? 0.0f : 2 * set.height;
+      add(1, 0, my, cy);
+    }
+    if (near_x && near_y) add(mx, cx, my, cy);
+  }
+  void add(float a, float b, float c, float d) {
+    sx[count] = a;
+    ox[count] = b;
+    sy[count] = c;
+    oy[count] = d;
+    ++count;
+  }
+};
+
+// Calls fn(j, dx, dy, r2) for each image j' within h of particle i, dx, dy
+// from i to j'.
+template <class Fn>
+void for_each_image(const WorldState& s, size_t i, const float* x, const float* y, Fn&& fn) {
+  const Mirrors m(s.settings, x[i], y[i]);
+  if (m.count == 0) return;
+  const float h2 = s.settings.h * s.settings.h;
+  for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+    for (uint32_t j = b; j < e; ++j)
+      for (int k = 0; k < m.count; ++k) {
+        const float dx = m.sx[k] * x[j] + m.ox[k] - x[i], dy = m.sy[k] * y[j] + m.oy[k] - y[i];
+        const float r2 = dx * dx + dy * dy;
+        if (r2 < h2 && r2 > 0) fn(j, dx, dy, r2);
+      }
+  });
+}
+
+}  // namespace
+
+bool near_a_wall(const WorldSettings& set, float x, float y) {
+  return x < set.h || set.width - x < set.h || y < set.h || set.height - y < set.h;
+}
+
+void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y,
+                     float* rho, float* rho_near) {
+  const float inv_h = 1.0f / s.settings.h;
+  for_each_image(s, i, x, y, [&](uint32_t, float, float, float r2) {
+    const float a = 1.0f - std::sqrt(r2) * inv_h;  // 1 - q
+    *rho += a * a;                                 // Alg. 2 line 8
+    *rho_near += a * a * a;                        // line 9
+  });
+}
+
+Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
+                     const float* pressure, const float* pressure_near, float dt2) {
+  const float inv_h = 1.0f / s.settings.h;
+  const size_t mi = s.p.material[i];
+  const float mass_i = s.mc[mi].mass;
+  Vec2 push{0, 0};
+  for_each_image(s, i, x, y, [&](uint32_t j, float dx, float dy, float r2) {
+    const size_t mj = s.p.material[j];
+    const float r = std::sqrt(r2), a = 1.0f - r * inv_h;
+    // Alg. 2 line 18 for the pair (i, j'), attraction scaled as for (i, j)
+    float d = dt2 * ((pressure[i] + pressure[j]) * a +
+                     (pressure_near[i] + pressure_near[j]) * a * a);
+    if (d <= 0) return;  // images push only: a wall holds fluid by its stickiness (6.2)
+    const float share = d * s.mc[mj].mass / (mass_i + s.mc[mj].mass);  // lines 19-20, mass-aware
+    push.x -= share * dx / r;
+    push.y -= share * dy / r;
+  });
+  return push;
+}
+
+}  // namespace ooze::detail
