@@ -74,8 +74,8 @@ bool near_a_wall(const WorldSettings& set, float x, float y) {
   return x < set.h || set.width - x < set.h || y < set.h || set.height - y < set.h;
 }
 
-void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y,
-                     float* rho, float* rho_near) {
+void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
+                     float* rho_near) {
   const float inv_h = 1.0f / s.settings.h;
   for_each_image(s, i, x, y, [&](uint32_t, float, float, float r2) {
     const float a = 1.0f - std::sqrt(r2) * inv_h;  // 1 - q
@@ -94,8 +94,8 @@ Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float*
     const size_t mj = s.p.material[j];
     const float r = std::sqrt(r2), a = 1.0f - r * inv_h;
     // Alg. 2 line 18 for the pair (i, j'), attraction scaled as for (i, j)
-    float d = dt2 * ((pressure[i] + pressure[j]) * a +
-                     (pressure_near[i] + pressure_near[j]) * a * a);
+    float d =
+        dt2 * ((pressure[i] + pressure[j]) * a + (pressure_near[i] + pressure_near[j]) * a * a);
     if (d <= 0) return;  // images push only: a wall holds fluid by its stickiness (6.2)
     const float share = d * s.mc[mj].mass / (mass_i + s.mc[mj].mass);  // lines 19-20, mass-aware
     push.x -= share * dx / r;
