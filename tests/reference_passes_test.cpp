@@ -82,6 +82,61 @@ TEST_P(ReferencePasses, ViscosityMatchesTheScalarReference) {
   EXPECT_LT(relative_difference(s.dvy, ref_y, n), 1e-4);
 }
 
+// The spring pass (springs.cpp) against springs_reference.cpp, from two
+// copies of one world stopped at the start of a substep: the same springs
+// (partners in the same order, rest lengths) and the same positions after.
+// With newborns, a block of jelly is added first (its springs are made in
+// this pass) and particles of the slime are removed (springs lose partners).
+void expect_springs_match_the_reference(const WorldConfig& config, int steps,
+                                        bool newborns_and_removals = false) {
+  World vectorised(config), reference(config);
+  for (int k = 0; k < steps; ++k) {
+    vectorised.step();
+    reference.step();
+  }
+  ASSERT_FALSE(vectorised.failed());
+  if (newborns_and_removals) {
+    WorldConfig block = make_config(2.0f, 1.5f);
+    add_rectangle(block, material_index("jelly"), 1.2f, 0.8f, 1.5f, 1.0f);
+    for (World* w : {&vectorised, &reference}) {
+      ASSERT_EQ(w->add_particles(block.particles), block.particles.size());
+      ASSERT_GT(w->remove_particles_in_circle({0.4f, 0.2f}, 0.1f), 10u);
+    }
+  }
+  for (World* w : {&vectorised, &reference})
+    detail::sort_by_cell(w->state());
+  const float dt = substep_dt(vectorised);
+  detail::relax_springs(vectorised.state(), dt);
+  detail::relax_springs_reference(reference.state(), dt);
+  const detail::Springs::Flat a = vectorised.state().springs.flatten();
+  const detail::Springs::Flat b = reference.state().springs.flatten();
+  ASSERT_GT(a.partner.size(), 100u);
+  EXPECT_EQ(a.count, b.count);
+  EXPECT_EQ(a.partner, b.partner);
+  ASSERT_EQ(a.rest.size(), b.rest.size());
+  EXPECT_LT(relative_difference(a.rest, b.rest, a.rest.size()), 1e-6);
+  const size_t n = vectorised.particle_count();
+  const detail::Particles& pv = vectorised.state().p;
+  const detail::Particles& pr = reference.state().p;
+  EXPECT_LT(relative_difference(pv.x, pr.x, n), 1e-6);
+  EXPECT_LT(relative_difference(pv.y, pr.y, n), 1e-6);
+  EXPECT_LT(relative_difference(vectorised.state().disp_x, reference.state().disp_x, n), 1e-4);
+  EXPECT_LT(relative_difference(vectorised.state().disp_y, reference.state().disp_y, n), 1e-4);
+}
+
+// Elastic (jelly) and plastic (clay) springs in the built-in scenes.
+TEST(ReferencePasses, SpringsMatchTheScalarReferenceInJellyAndClay) {
+  expect_springs_match_the_reference(load_scene("jelly_drop").config, 30);
+  expect_springs_match_the_reference(load_scene("clay").config, 30);
+}
+
+// Slime (plastic, flowing), a newborn block of jelly, and removed partners.
+TEST(ReferencePasses, SpringsMatchTheScalarReferenceWithNewbornsAndRemovals) {
+  WorldConfig c = make_config(2.0f, 1.5f);
+  add_rectangle(c, material_index("slime"), 0.0f, 0.0f, 0.8f, 0.5f);
+  expect_springs_match_the_reference(c, 20, true);
+}
+
 // One fluid, two (the per-pair tables), bodies (the mirror boundary), and a
 // viscous material whose damping limiter is on (honey_coil).
 INSTANTIATE_TEST_SUITE_P(Scenes, ReferencePasses,

@@ -102,216 +102,317 @@ void for_each_new_partner(const WorldState& s, const float* x, const float* y, u
   }
 }
 
-}  // namespace
+// A far partner's half of a displacement, applied after the pass in order.
+struct FarTerm {
+  uint32_t j;
+  float x, y;
+};
 
-void relax_springs(WorldState& s, float dt) {
-  const size_t n = s.n();
-  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h, dt2 = dt * dt;
-  const Particles& p = s.p;
-  const NeighbourGrid& g = s.grid;
-  Springs& springs = s.springs;
-  springs.extend(s.next_id);
-  const std::vector<int> cut = row_chunks(g);
-  const size_t chunks = cut.size() - 1;
-  std::vector<size_t> chunk_total(chunks, 0);
-  padded_copies(s.threads_pool(),
-                {{&p.x, &s.pad_x, kPaddingPosition}, {&p.y, &s.pad_y, kPaddingPosition}});
-  const float* x = s.pad_x.data();
-  const float* y = s.pad_y.data();
-
+// What every row of one pass shares.
+struct SpringPass {
+  WorldState& s;
+  float dt, h, inv_h, h2, dt2;
+  const float* x;  // padded copies of the positions, for eight-wide loads
+  const float* y;
   // Each particle's displacement from springs owned in its own row of cells,
   // the row below and the row above (see the top of the file): one array of
   // three segments, so that a partner's accumulator is at rows_up n + j and
   // eight of them are gathered and scattered at once.
+  float* acc_x[3];
+  float* acc_y[3];
+  vint segment;                           // n, the length of a segment
+  std::vector<std::vector<FarTerm>> far;  // per chunk
+};
+
+// One chunk's marks: per particle of the window (its rows of cells and the
+// rows next to them, where every neighbour lies), the stamp i + 1 of the
+// last particle i linked to it, so marks need no clearing.
+struct LinkMarks {
+  std::vector<uint32_t> linked;
+  uint32_t window = 0;
+};
+
+// A particle's material, as local copies: the stores to the rows could alias
+// the table, and the compiler would reload it for every spring.
+struct SpringMaterial {
+  bool plastic;
+  float yield_stretch, yield_compress, alpha_stretch, alpha_compress, tear_ratio, k_spring;
+  explicit SpringMaterial(const MaterialConstants& m)
+      : plastic(m.springs == SpringMode::kPlastic),
+        yield_stretch(m.yield_stretch),
+        yield_compress(m.yield_compress),
+        alpha_stretch(m.alpha_stretch),
+        alpha_compress(m.alpha_compress),
+        tear_ratio(m.tear_ratio),
+        k_spring(m.k_spring) {}
+};
+
+// The rows of cells below, at and above a particle's, as index ranges: a
+// partner's row by comparisons rather than an integer division per spring.
+struct NearbyRows {
+  uint32_t below_begin, row_begin, row_end, above_end;
+  NearbyRows(const NeighbourGrid& g, int cy)
+      : below_begin(g.row_begin(std::max(cy - 1, 0))),
+        row_begin(g.row_begin(cy)),
+        row_end(g.row_begin(cy + 1)),
+        above_end(g.row_begin(cy + 2)) {}
+};
+
+// Eight springs of a row: their partners' indices and the pair geometry.
+struct SpringBlock {
+  vint partner, j, present;
+  vfloat dx, dy, r;
+};
+
+SpringBlock load_block(const SpringPass& pass, const Springs::Row& row, uint32_t k0, vfloat xi,
+                       vfloat yi) {
+  const Particles& p = pass.s.p;
+  SpringBlock b;
+  const vint lane = simd::lane_index(0);
+  const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
+  // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
+  std::memcpy(&b.partner, row.partner + k0, sizeof b.partner);
+  b.partner &= in_row;
+  b.j = simd::gather(pass.s.index_of_id.data(), b.partner, in_row);
+  // A partner that was removed has no index.
+  b.present = in_row & (b.j != simd::splat_int(-1));
+  b.dx = simd::gather(p.x.data(), b.j, b.present) - xi;
+  b.dy = simd::gather(p.y.data(), b.j, b.present) - yi;
+  b.r = simd::sqrt(b.dx * b.dx + b.dy * b.dy);
+  return b;
+}
+
+// Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L), and
+// which springs stay: a plastic one up to L = h (lines 13-14), an elastic one
+// until torn beyond tear_ratio L.
+vint adjust_rest_lengths(const SpringMaterial& m, float dt, float h, vfloat r, vint present,
+                         vfloat* rest) {
+  vint kept = present;
+  if (m.plastic) {
+    const vfloat stretched = *rest + dt * m.alpha_stretch * (r - *rest - m.yield_stretch * *rest);
+    const vfloat compressed =
+        *rest - dt * m.alpha_compress * (*rest - m.yield_compress * *rest - r);
+    *rest = simd::select(r > *rest + m.yield_stretch * *rest, stretched,
+                         simd::select(r < *rest - m.yield_compress * *rest, compressed, *rest));
+    kept &= *rest <= simd::splat(h);
+  } else if (m.tear_ratio > 0) {
+    kept &= ~(r > m.tear_ratio * *rest);
+  }
+  return kept;
+}
+
+// Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; half of it (line 3)
+// for each end, zero for the springs not kept.
+void spring_halves(const SpringPass& pass, const SpringMaterial& m, uint32_t a,
+                   const SpringBlock& b, vfloat rest, vint kept, vfloat* half_x, vfloat* half_y) {
+  const float coincident = kCoincidentFraction * pass.h;
+  const vfloat inv_r = 1.0f / simd::max(b.r, simd::splat(coincident));
+  vfloat ux = b.dx * inv_r, uy = b.dy * inv_r;
+  const vfloat d = pass.dt2 * m.k_spring * (1.0f - rest * pass.inv_h) * (rest - b.r);
+  if (simd::any(kept & (b.r <= simd::splat(coincident)))) {
+    // Rare: particles on top of each other get a fixed pair direction.
+    for (int l = 0; l < simd::kLanes; ++l) {
+      if (!kept[l] || b.r[l] > coincident) continue;
+      const Vec2 u = coincident_direction(a, static_cast<uint32_t>(b.partner[l]));
+      ux[l] = u.x;
+      uy[l] = u.y;
+    }
+  }
+  *half_x = simd::select(kept, 0.5f * d * ux, simd::splat(0.0f));
+  *half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
+}
+
+// The partners' halves, to their accumulators by their rows of cells (below,
+// same, above: segments 0, 1, 2 of spring_acc), eight at once: a row's
+// partners differ, so no two lanes add to one accumulator. Partners more than
+// a row away go to the chunk's far list.
+void add_partner_halves(SpringPass& pass, size_t chunk, const NearbyRows& rows, vint j, vint kept,
+                        vfloat half_x, vfloat half_y) {
+  WorldState& s = pass.s;
+  const vint at_or_above = j >= simd::splat_int(static_cast<int32_t>(rows.row_begin));
+  const vint above = j >= simd::splat_int(static_cast<int32_t>(rows.row_end));
+  const vint near = kept & (j >= simd::splat_int(static_cast<int32_t>(rows.below_begin))) &
+                    (j < simd::splat_int(static_cast<int32_t>(rows.above_end)));
+  const vint slot = j + (at_or_above & pass.segment) + (above & pass.segment);
+  simd::scatter(s.spring_acc_x.data(), slot, near,
+                simd::gather(s.spring_acc_x.data(), slot, near) + half_x);
+  simd::scatter(s.spring_acc_y.data(), slot, near,
+                simd::gather(s.spring_acc_y.data(), slot, near) + half_y);
+  for (uint32_t far_bits = simd::mask_bits(kept & ~near); far_bits; far_bits &= far_bits - 1) {
+    const int l = __builtin_ctz(far_bits);
+    pass.far[chunk].push_back({static_cast<uint32_t>(j[l]), half_x[l], half_y[l]});
+  }
+}
+
+// Every present partner is marked linked, kept or not (new springs skip it).
+void mark_linked(LinkMarks& marks, vint j, vint present, uint32_t stamp) {
+  const vint in_window_index = j - simd::splat_int(static_cast<int32_t>(marks.window));
+  const vint in_window =
+      present & (in_window_index >= simd::splat_int(0)) &
+      (in_window_index < simd::splat_int(static_cast<int32_t>(marks.linked.size())));
+  simd::scatter(marks.linked.data(), in_window_index, in_window,
+                simd::splat_int(static_cast<int32_t>(stamp)));
+}
+
+// Particle i's existing springs, eight at a time: plastic flow of the rest
+// length, removal, and the displacement of those kept, which are written to
+// out in order. Returns how many were kept.
+uint32_t relax_existing_springs(SpringPass& pass, LinkMarks& marks, size_t chunk, uint32_t i,
+                                int cy, const Springs::Writer::Slot& out) {
+  const Particles& p = pass.s.p;
+  const uint32_t a = p.id[i];
+  const SpringMaterial m(pass.s.mc[p.material[i]]);
+  const NearbyRows rows(pass.s.grid, cy);
+  const Springs::Row row = pass.s.springs.row(a);
+  uint32_t out_count = 0;
+  const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
+  vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
+  for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
+    const SpringBlock b = load_block(pass, row, k0, xi, yi);
+    vfloat rest = simd::load(row.rest + k0);
+    const vint kept = adjust_rest_lengths(m, pass.dt, pass.h, b.r, b.present, &rest);
+    vfloat half_x, half_y;
+    spring_halves(pass, m, a, b, rest, kept, &half_x, &half_y);
+    own_x -= half_x;  // x_i -= D/2 (Alg. 3 line 3)
+    own_y -= half_y;
+    mark_linked(marks, b.j, b.present, i + 1);
+    simd::compress_store(out.partner + out_count, kept, b.partner);
+    out_count += simd::compress_store(out.rest + out_count, kept, rest);
+    add_partner_halves(pass, chunk, rows, b.j, kept, half_x, half_y);  // x_j += D/2
+  }
+  pass.acc_x[1][i] += simd::sum(own_x);
+  pass.acc_y[1][i] += simd::sum(own_y);
+  return out_count;
+}
+
+// Rewrites particle i's row: its springs relaxed, then new springs with rest
+// length r_ij (Alg. 4 line 5): plastic materials with every neighbour,
+// elastic ones only when one of the pair is newborn (5.1). A pair linked at
+// the start of the substep is not linked again, even if its spring was just
+// removed. L = r: a new spring moves nothing this substep.
+void rewrite_row(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks, size_t chunk,
+                 uint32_t i, int cy, const CandidateRanges& ranges, uint32_t candidates) {
+  const Particles& p = pass.s.p;
+  const uint32_t a = p.id[i];
+  const MaterialConstants& m = pass.s.mc[p.material[i]];
+  if (m.springs == SpringMode::kNone) {
+    writer.release_old_row(a);  // a material whose springs were switched off
+    writer.close_row(a, 0);
+    return;
+  }
+  const Springs::Writer::Slot out = writer.open_row(pass.s.springs.row(a).count + candidates);
+  uint32_t out_count = relax_existing_springs(pass, marks, chunk, i, cy, out);
+  const bool newborn_only = m.springs != SpringMode::kPlastic && !p.newborn[i];
+  for_each_new_partner(pass.s, pass.x, pass.y, i, ranges, pass.h2, marks.linked.data(),
+                       marks.window, i + 1, newborn_only, [&](uint32_t j, float r2) {
+                         out.partner[out_count] = p.id[j];
+                         out.rest[out_count++] = std::sqrt(r2);
+                       });
+  // The old row is read: its page may go to the next rows written.
+  writer.release_old_row(a);
+  writer.close_row(a, out_count);
+}
+
+// Rewrites the rows of the particles in chunk c's rows of cells.
+void rewrite_chunk(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks,
+                   const std::vector<int>& cut, size_t c) {
+  const NeighbourGrid& g = pass.s.grid;
+  marks.window = g.row_begin(std::max(cut[c] - 1, 0));
+  marks.linked.assign(g.row_begin(cut[c + 1] + 1) - marks.window + simd::kLanes,
+                      0);  // + eight-wide loads
+  for (int cy = cut[c]; cy < cut[c + 1]; ++cy)
+    for (int cx = 0; cx < g.nx(); ++cx) {
+      const uint32_t cell = static_cast<uint32_t>(cy * g.nx() + cx);
+      if (g.cell_begin(cell) == g.cell_end(cell)) continue;
+      CandidateRanges ranges;
+      uint32_t candidates = 0;  // at most this many new springs per particle
+      g.for_each_neighbour_range(cx, cy, [&](uint32_t b, uint32_t e) {
+        ranges.begin[ranges.count] = b;
+        ranges.end[ranges.count++] = e;
+        candidates += e - b;
+      });
+      for (uint32_t i = g.cell_begin(cell); i < g.cell_end(cell); ++i)
+        rewrite_row(pass, writer, marks, c, i, cy, ranges, candidates);
+    }
+}
+
+void clear_accumulators(SpringPass& pass, size_t n) {
+  pass.s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+    for (int k = 0; k < 3; ++k) {
+      std::fill(pass.acc_x[k] + begin, pass.acc_x[k] + end, 0.0f);
+      std::fill(pass.acc_y[k] + begin, pass.acc_y[k] + end, 0.0f);
+    }
+  });
+}
+
+// disp = the three accumulators, then the far terms in order.
+void combine_displacements(SpringPass& pass, size_t n) {
+  WorldState& s = pass.s;
+  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      s.disp_x[i] = pass.acc_x[1][i] + (pass.acc_x[0][i] + pass.acc_x[2][i]);
+      s.disp_y[i] = pass.acc_y[1][i] + (pass.acc_y[0][i] + pass.acc_y[2][i]);
+    }
+  });
+  for (const std::vector<FarTerm>& terms : pass.far)
+    for (const FarTerm& term : terms) {
+      s.disp_x[term.j] += term.x;
+      s.disp_y[term.j] += term.y;
+    }
+}
+
+SpringPass start_pass(WorldState& s, float dt, size_t chunks) {
+  const size_t n = s.n();
+  padded_copies(s.threads_pool(),
+                {{&s.p.x, &s.pad_x, kPaddingPosition}, {&s.p.y, &s.pad_y, kPaddingPosition}});
   s.disp_x.resize(n);
   s.disp_y.resize(n);
   s.spring_acc_x.resize(3 * n);
   s.spring_acc_y.resize(3 * n);
-  float* const acc_x[3] = {s.spring_acc_x.data(), s.spring_acc_x.data() + n,
-                           s.spring_acc_x.data() + 2 * n};
-  float* const acc_y[3] = {s.spring_acc_y.data(), s.spring_acc_y.data() + n,
-                           s.spring_acc_y.data() + 2 * n};
-  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
-    for (int k = 0; k < 3; ++k) {
-      std::fill(acc_x[k] + begin, acc_x[k] + end, 0.0f);
-      std::fill(acc_y[k] + begin, acc_y[k] + end, 0.0f);
-    }
-  });
-  const vint segment = simd::splat_int(static_cast<int32_t>(n));
-  struct FarTerm {
-    uint32_t j;
-    float x, y;
-  };
-  std::vector<std::vector<FarTerm>> far(chunks);
+  const float h = s.settings.h;
+  float* ax = s.spring_acc_x.data();
+  float* ay = s.spring_acc_y.data();
+  return {s,
+          dt,
+          h,
+          1.0f / h,
+          h * h,
+          dt * dt,
+          s.pad_x.data(),
+          s.pad_y.data(),
+          {ax, ax + n, ax + 2 * n},
+          {ay, ay + n, ay + 2 * n},
+          simd::splat_int(static_cast<int32_t>(n)),
+          std::vector<std::vector<FarTerm>>(chunks)};
+}
 
+}  // namespace
+
+void relax_springs(WorldState& s, float dt) {
+  const size_t n = s.n();
+  s.springs.extend(s.next_id);
+  const std::vector<int> cut = row_chunks(s.grid);
+  const size_t chunks = cut.size() - 1;
+  SpringPass pass = start_pass(s, dt, chunks);
+  clear_accumulators(pass, n);
+  std::vector<size_t> chunk_total(chunks, 0);
   s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
-    // Per particle of the window (see below): the stamp i + 1 of the last
-    // particle i linked to it, so marks need no clearing.
-    std::vector<uint32_t> linked;
-    Springs::Writer writer(springs);
+    LinkMarks marks;
+    Springs::Writer writer(s.springs);
     for (size_t c = first_chunk; c < end_chunk; ++c) {
       const size_t written_before = writer.written();
-      // Every neighbour of the chunk's particles lies in its rows or the rows
-      // next to them: the window where a particle's linked partners are marked
-      // while its neighbours are searched for new ones.
-      const uint32_t window = g.row_begin(std::max(cut[c] - 1, 0));
-      linked.assign(g.row_begin(cut[c + 1] + 1) - window + simd::kLanes, 0);  // + eight-wide loads
-      for (int cy = cut[c]; cy < cut[c + 1]; ++cy) {
-        for (int cx = 0; cx < g.nx(); ++cx) {
-          const uint32_t cell = static_cast<uint32_t>(cy * g.nx() + cx);
-          if (g.cell_begin(cell) == g.cell_end(cell)) continue;
-          CandidateRanges ranges;
-          uint32_t candidates = 0;  // at most this many new springs per particle
-          g.for_each_neighbour_range(cx, cy, [&](uint32_t b, uint32_t e) {
-            ranges.begin[ranges.count] = b;
-            ranges.end[ranges.count++] = e;
-            candidates += e - b;
-          });
-          for (uint32_t i = g.cell_begin(cell); i < g.cell_end(cell); ++i) {
-            const uint32_t a = p.id[i];
-            const MaterialConstants& m = s.mc[p.material[i]];
-            if (m.springs == SpringMode::kNone) {
-              writer.release_old_row(a);  // a material whose springs were switched off
-              writer.close_row(a, 0);
-              continue;
-            }
-            const bool plastic = m.springs == SpringMode::kPlastic;
-            // Local copies: the stores below could alias the table, and the
-            // compiler would reload them for every spring.
-            const float yield_stretch = m.yield_stretch, yield_compress = m.yield_compress;
-            const float alpha_stretch = m.alpha_stretch, alpha_compress = m.alpha_compress;
-            const float tear_ratio = m.tear_ratio, k_spring = m.k_spring;
-            // The rows below, at and above i's, as index ranges: a partner's row
-            // by comparisons rather than an integer division per spring.
-            const uint32_t below_begin = g.row_begin(std::max(cy - 1, 0));
-            const uint32_t row_b = g.row_begin(cy), row_e = g.row_begin(cy + 1);
-            const uint32_t above_end = g.row_begin(cy + 2);
-
-            // Existing springs, eight at a time: plastic flow of the rest length,
-            // removal, and the displacement of those kept.
-            const Springs::Row row = springs.row(a);
-            const uint32_t stamp = i + 1;
-            const Springs::Writer::Slot out = writer.open_row(row.count + candidates);
-            uint32_t out_count = 0;
-            const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
-            vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
-            for (uint32_t k0 = 0; k0 < row.count; k0 += simd::kLanes) {
-              const vint lane = simd::lane_index(0);
-              const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
-              // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
-              vint partner;
-              std::memcpy(&partner, row.partner + k0, sizeof partner);
-              partner &= in_row;
-              const vint j = simd::gather(s.index_of_id.data(), partner, in_row);
-              // A partner that was removed has no index.
-              const vint present = in_row & (j != simd::splat_int(-1));
-              const vfloat dx = simd::gather(p.x.data(), j, present) - xi;
-              const vfloat dy = simd::gather(p.y.data(), j, present) - yi;
-              const vfloat r = simd::sqrt(dx * dx + dy * dy);
-              vfloat rest = simd::load(row.rest + k0);
-              vint kept = present;
-              if (plastic) {
-                // Alg. 4 lines 6-11: dL = dt alpha sign(r - L) max(0, |r - L| - gamma L)
-                const vfloat stretched =
-                    rest + dt * alpha_stretch * (r - rest - yield_stretch * rest);
-                const vfloat compressed =
-                    rest - dt * alpha_compress * (rest - yield_compress * rest - r);
-                rest =
-                    simd::select(r > rest + yield_stretch * rest, stretched,
-                                 simd::select(r < rest - yield_compress * rest, compressed, rest));
-                kept &= rest <= simd::splat(h);  // Alg. 4 lines 13-14
-              } else if (tear_ratio > 0) {
-                kept &= ~(r > tear_ratio * rest);  // an elastic spring torn apart
-              }
-              // Alg. 3 line 2: D = dt^2 k_spring (1 - L/h)(L - r) r_ij; line 3:
-              // x_i -= D/2, x_j += D/2
-              const vfloat inv_r = 1.0f / simd::max(r, simd::splat(kCoincidentFraction * h));
-              vfloat ux = dx * inv_r, uy = dy * inv_r;
-              const vfloat d = dt2 * k_spring * (1.0f - rest * inv_h) * (rest - r);
-              if (simd::any(kept & (r <= simd::splat(kCoincidentFraction * h)))) {
-                // Rare: particles on top of each other get a fixed pair direction.
-                for (int l = 0; l < simd::kLanes; ++l) {
-                  if (!kept[l] || r[l] > kCoincidentFraction * h) continue;
-                  const Vec2 u = coincident_direction(a, static_cast<uint32_t>(partner[l]));
-                  ux[l] = u.x;
-                  uy[l] = u.y;
-                }
-              }
-              const vfloat half_x = simd::select(kept, 0.5f * d * ux, simd::splat(0.0f));
-              const vfloat half_y = simd::select(kept, 0.5f * d * uy, simd::splat(0.0f));
-              own_x -= half_x;
-              own_y -= half_y;
-              // Every present partner is marked linked, kept or not; the kept
-              // springs are written in order.
-              const vint in_window_index = j - simd::splat_int(static_cast<int32_t>(window));
-              const vint in_window =
-                  present & (in_window_index >= simd::splat_int(0)) &
-                  (in_window_index < simd::splat_int(static_cast<int32_t>(linked.size())));
-              simd::scatter(linked.data(), in_window_index, in_window,
-                            simd::splat_int(static_cast<int32_t>(stamp)));
-              simd::compress_store(out.partner + out_count, kept, partner);
-              out_count += simd::compress_store(out.rest + out_count, kept, rest);
-              // The partners' halves, to their accumulators by their rows of
-              // cells (below, same, above: segments 0, 1, 2 of spring_acc), eight
-              // at once: a row's partners differ, so no two lanes add to one
-              // accumulator. Partners more than a row away go to the far list.
-              const vint at_or_above = j >= simd::splat_int(static_cast<int32_t>(row_b));
-              const vint above = j >= simd::splat_int(static_cast<int32_t>(row_e));
-              const vint near = kept & (j >= simd::splat_int(static_cast<int32_t>(below_begin))) &
-                                (j < simd::splat_int(static_cast<int32_t>(above_end)));
-              const vint slot = j + (at_or_above & segment) + (above & segment);
-              simd::scatter(s.spring_acc_x.data(), slot, near,
-                            simd::gather(s.spring_acc_x.data(), slot, near) + half_x);
-              simd::scatter(s.spring_acc_y.data(), slot, near,
-                            simd::gather(s.spring_acc_y.data(), slot, near) + half_y);
-              for (uint32_t far_bits = simd::mask_bits(kept & ~near); far_bits;
-                   far_bits &= far_bits - 1) {
-                const int l = __builtin_ctz(far_bits);
-                far[c].push_back({static_cast<uint32_t>(j[l]), half_x[l], half_y[l]});
-              }
-            }
-            acc_x[1][i] += simd::sum(own_x);
-            acc_y[1][i] += simd::sum(own_y);
-
-            // New springs with rest length r_ij (Alg. 4 line 5): plastic materials
-            // with every neighbour, elastic ones only when one of the pair is
-            // newborn (5.1). A pair linked at the start of the substep is not
-            // linked again, even if its spring was just removed. L = r: a new
-            // spring moves nothing this substep.
-            const bool newborn_only = !plastic && !p.newborn[i];
-            for_each_new_partner(s, x, y, i, ranges, h2, linked.data(), window, stamp, newborn_only,
-                                 [&](uint32_t j, float r2) {
-                                   out.partner[out_count] = p.id[j];
-                                   out.rest[out_count++] = std::sqrt(r2);
-                                 });
-            // The old row is read: its page may go to the next rows written.
-            writer.release_old_row(a);
-            writer.close_row(a, out_count);
-          }
-        }
-      }
+      rewrite_chunk(pass, writer, marks, cut, c);
       chunk_total[c] = writer.written() - written_before;
     }
   });
   size_t total = 0;
   for (size_t t : chunk_total)
     total += t;
-  springs.end_pass(total);
+  s.springs.end_pass(total);
   s.threads_pool().parallel_for(0, n, 65536, [&](size_t begin, size_t end) {
     std::fill(s.p.newborn.begin() + begin, s.p.newborn.begin() + end, 0);
   });
-
-  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      s.disp_x[i] = acc_x[1][i] + (acc_x[0][i] + acc_x[2][i]);
-      s.disp_y[i] = acc_y[1][i] + (acc_y[0][i] + acc_y[2][i]);
-    }
-  });
-  for (const std::vector<FarTerm>& terms : far)
-    for (const FarTerm& term : terms) {
-      s.disp_x[term.j] += term.x;
-      s.disp_y[term.j] += term.y;
-    }
+  combine_displacements(pass, n);
   apply_displacements(s);
 }
 

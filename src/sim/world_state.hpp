@@ -257,7 +257,8 @@ void viscosity_impulses_reference(WorldState& s, float dt);  // viscosity_refere
 void predict_positions(WorldState& s, float dt);             // forces.cpp
 // Alg. 4 then Alg. 3, in one pass (springs.cpp).
 void relax_springs(WorldState& s, float dt);
-void relax_density(WorldState& s, float dt);  // density_relaxation.cpp
+void relax_springs_reference(WorldState& s, float dt);  // springs_reference.cpp
+void relax_density(WorldState& s, float dt);            // density_relaxation.cpp
 // The displacements of relax_density (disp_x, disp_y, boundary pushes), not applied;
 // and the plain scalar version the tests compare them with.
 // iteration: which pass of the substep's relaxation (RelaxationPolicy).
