@@ -103,9 +103,13 @@ void expect_springs_match_the_reference(const WorldConfig& config, int steps,
       ASSERT_GT(w->remove_particles_in_circle({0.4f, 0.2f}, 0.1f), 10u);
     }
   }
-  for (World* w : {&vectorised, &reference})
-    detail::sort_by_cell(w->state());
+  // At the start of a substep, as the pass sees it: sorted, positions
+  // predicted (which also sizes the corrections for the particles added).
   const float dt = substep_dt(vectorised);
+  for (World* w : {&vectorised, &reference}) {
+    detail::sort_by_cell(w->state());
+    detail::predict_positions(w->state(), dt);
+  }
   detail::relax_springs(vectorised.state(), dt);
   detail::relax_springs_reference(reference.state(), dt);
   const detail::Springs::Flat a = vectorised.state().springs.flatten();
