@@ -21,6 +21,11 @@ namespace ooze::detail {
 
 namespace {
 
+// Whether a coordinate lies within h of either wall of its axis.
+bool near_either_wall(float coordinate, float extent, float h) {
+  return coordinate < h || extent - coordinate < h;
+}
+
 // The reflections that can bring an image within h of a particle at (x, y):
 // in the walls it is closer than h to, and in both of two such walls.
 struct Mirrors {
@@ -28,19 +33,13 @@ struct Mirrors {
   float sx[3], ox[3], sy[3], oy[3];  // image = (sx x + ox, sy y + oy)
   Mirrors(const WorldSettings& set, float x, float y) {
     const float h = set.h;
-    float mx = 1, cx = 0, my = 1, cy = 0;
-    const bool near_x = x < h || set.width - x < h, near_y = y < h || set.height - y < h;
-    if (near_x) {
-      mx = -1;
-      cx = x < h ? 0.0f : 2 * set.width;
-      add(mx, cx, 1, 0);
-    }
-    if (near_y) {
-      my = -1;
-      cy = y < h ? 0.0f : 2 * set.height;
-      add(1, 0, my, cy);
-    }
-    if (near_x && near_y) add(mx, cx, my, cy);
+    const bool near_x = near_either_wall(x, set.width, h);
+    const bool near_y = near_either_wall(y, set.height, h);
+    // The mirror of the nearer wall: x' = 2 wall - x.
+    const float cx = x < h ? 0.0f : 2 * set.width, cy = y < h ? 0.0f : 2 * set.height;
+    if (near_x) add(-1, cx, 1, 0);
+    if (near_y) add(1, 0, -1, cy);
+    if (near_x && near_y) add(-1, cx, -1, cy);
   }
   void add(float a, float b, float c, float d) {
     sx[count] = a;
@@ -71,7 +70,7 @@ void for_each_image(const WorldState& s, size_t i, const float* x, const float* 
 }  // namespace
 
 bool near_a_wall(const WorldSettings& set, float x, float y) {
-  return x < set.h || set.width - x < set.h || y < set.h || set.height - y < set.h;
+  return near_either_wall(x, set.width, set.h) || near_either_wall(y, set.height, set.h);
 }
 
 void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
@@ -93,7 +92,7 @@ Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float*
   for_each_image(s, i, x, y, [&](uint32_t j, float dx, float dy, float r2) {
     const size_t mj = s.p.material[j];
     const float r = std::sqrt(r2), a = 1.0f - r * inv_h;
-    // Alg. 2 line 18 for the pair (i, j'), attraction scaled as for (i, j)
+    // Alg. 2 line 18 for the pair (i, j'), with j's pressures
     float d =
         dt2 * ((pressure[i] + pressure[j]) * a + (pressure_near[i] + pressure_near[j]) * a * a);
     if (d <= 0) return;  // images push only: a wall holds fluid by its stickiness (6.2)
