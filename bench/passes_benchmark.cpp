@@ -1,8 +1,8 @@
 // Micro-benchmarks of the neighbour-grid build and of each pass of a substep
-// (src/sim/world.cpp, substep()), each pass called directly on a world that is
+// (the stage table of src/sim/substep.cpp), each pass called directly on a world that is
 // in motion, plus the whole World::step() per substep for comparison.
 //
-// Why pass by pass: World::stage_milliseconds() times the stages inside a real
+// Why pass by pass: World::stage_timings() times the stages inside a real
 // run, where every stage pays for the cache misses its predecessor caused and
 // shares the noise of the whole step. Here one pass runs again and again on the
 // same state, so a change to one pass can be measured on its own, and the sum
@@ -28,6 +28,7 @@
 #include "ooze/material.hpp"
 #include "ooze/world.hpp"
 #include "sim/body_engine.hpp"
+#include "sim/substep.hpp"
 #include "sim/world_state.hpp"
 
 namespace {
@@ -159,93 +160,22 @@ void restore(Fixture& f) {
 
 // --- Passes -----------------------------------------------------------------
 
-// In substep order (world.cpp). emit_and_remove is left out: these worlds have
-// no sources, drains or lifetimes, so it would time an empty loop.
-enum class Pass {
-  kSort,
-  kForces,
-  kViscosity,
-  kPredict,
-  kSprings,
-  kRelax,
-  kCouple,
-  kCollisions,
-  kVelocities,
-  kCount
-};
+// A pass is an entry of the substep's stage table (src/sim/substep.cpp), by
+// its index there.
+using Pass = size_t;
 
-const char* pass_name(Pass p) {
-  switch (p) {
-    case Pass::kSort:
-      return "sort_by_cell";
-    case Pass::kForces:
-      return "apply_forces";
-    case Pass::kViscosity:
-      return "apply_viscosity";
-    case Pass::kPredict:
-      return "predict_positions";
-    case Pass::kSprings:
-      return "relax_springs";
-    case Pass::kRelax:
-      return "relax_density";
-    case Pass::kCouple:
-      return "couple_bodies";
-    case Pass::kCollisions:
-      return "resolve_collisions";
-    case Pass::kVelocities:
-      return "update_velocities";
-    case Pass::kCount:
-      break;
-  }
-  return "?";
+const d::SubstepStage& stage(Pass p) {
+  return d::substep_stages()[p];
 }
 
-// Whether substep() runs the pass for this world.
-bool runs_in_substep(const WorldState& s, Pass p) {
-  switch (p) {
-    case Pass::kViscosity:
-      return s.any_viscosity;
-    case Pass::kSprings:
-      return s.any_springs;
-    case Pass::kCouple:
-      return !s.bodies.empty();
-    default:
-      return true;
-  }
+Pass pass_named(const std::string& name) {
+  for (Pass p = 0; p < d::substep_stage_count(); ++p)
+    if (name == stage(p).name) return p;
+  throw std::logic_error("no stage named " + name);
 }
 
 bool run_pass(WorldState& s, Pass p, float dt) {
-  switch (p) {
-    case Pass::kSort:
-      d::sort_by_cell(s);
-      break;
-    case Pass::kForces:
-      d::apply_forces(s, dt);
-      break;
-    case Pass::kViscosity:
-      d::apply_viscosity(s, dt);
-      break;
-    case Pass::kPredict:
-      d::predict_positions(s, dt);
-      break;
-    case Pass::kSprings:
-      d::relax_springs(s, dt);
-      break;
-    case Pass::kRelax:
-      d::relax_density(s, dt);
-      break;
-    case Pass::kCouple:
-      d::couple_bodies(s, dt);
-      break;
-    case Pass::kCollisions:
-      d::resolve_collisions(s, dt);
-      break;
-    case Pass::kVelocities:
-      return d::update_velocities(s, dt);
-    case Pass::kCount:
-      break;
-  }
-  return true;
+  return stage(p).run(d::SubstepContext{s, dt});
 }
 
 // Brings the world to the point of a substep just before pass `stop`: the
@@ -257,10 +187,8 @@ void prepare(Fixture& f, Pass stop) {
   restore(f);
   WorldState& s = f.s();
   if (!s.bodies.empty()) s.engine = std::make_unique<d::BodyEngine>(s);
-  for (int k = 0; k < static_cast<int>(stop); ++k) {
-    const Pass p = static_cast<Pass>(k);
-    if (runs_in_substep(s, p)) run_pass(s, p, f.dt);
-  }
+  for (Pass p = 0; p < stop; ++p)
+    if (stage(p).enabled(s)) run_pass(s, p, f.dt);
 }
 
 // Passes that only add dt times something to one array (v += dt g, x += dt v,
@@ -272,7 +200,8 @@ void prepare(Fixture& f, Pass stop) {
 // from the cells they were binned in and bodies away from their start, so they
 // are re-prepared every kReprepareEvery calls, with the clock paused.
 bool alternates_sign(Pass p) {
-  return p == Pass::kForces || p == Pass::kPredict || p == Pass::kVelocities;
+  const std::string name = stage(p).name;
+  return name == "forces" || name == "predict" || name == "velocity";
 }
 constexpr int kReprepareEvery = 32;
 
@@ -347,7 +276,7 @@ void BM_Pass(benchmark::State& state, Workload w, Pass pass) {
 void BM_GridSort(benchmark::State& state, Workload w) {
   Fixture& f = fixture(w, static_cast<int>(state.range(0)));
   WorldState& s = f.s();
-  prepare(f, Pass::kSort);
+  prepare(f, pass_named("grid"));
   std::vector<uint32_t> order;
   for (auto _ : state) {
     s.grid.sort(s.p.x.data(), s.p.y.data(), s.n(), order, s.pool.get());
@@ -402,17 +331,19 @@ void register_benchmarks() {
   sized(benchmark::RegisterBenchmark(name("grid", "grid_sort", Workload::kWater).c_str(),
                                      BM_GridSort, Workload::kWater),
         benchmark::kMicrosecond);
-  // Each pass on the workload that exercises it. sort_by_cell also on slime,
-  // where it permutes the spring rows too.
-  const std::vector<std::pair<Pass, Workload>> passes = {
-      {Pass::kSort, Workload::kWater},       {Pass::kSort, Workload::kSlime},
-      {Pass::kForces, Workload::kWater},     {Pass::kViscosity, Workload::kWater},
-      {Pass::kPredict, Workload::kWater},    {Pass::kSprings, Workload::kSlime},
-      {Pass::kRelax, Workload::kWater},      {Pass::kCouple, Workload::kBodies},
-      {Pass::kCollisions, Workload::kWater}, {Pass::kVelocities, Workload::kWater},
+  // Each pass on the workload that exercises it: the grid also on slime,
+  // where it permutes the spring rows too. The emit stage is left out: these
+  // worlds have no sources, drains or lifetimes, so it would time an empty loop.
+  const std::vector<std::pair<std::string, Workload>> passes = {
+      {"grid", Workload::kWater},       {"grid", Workload::kSlime},
+      {"forces", Workload::kWater},     {"viscosity", Workload::kWater},
+      {"predict", Workload::kWater},    {"springs", Workload::kSlime},
+      {"relaxation", Workload::kWater}, {"bodies", Workload::kBodies},
+      {"collisions", Workload::kWater}, {"velocity", Workload::kWater},
   };
   for (const auto& [pass, w] : passes)
-    sized(benchmark::RegisterBenchmark(name("pass", pass_name(pass), w).c_str(), BM_Pass, w, pass),
+    sized(benchmark::RegisterBenchmark(name("pass", pass.c_str(), w).c_str(), BM_Pass, w,
+                                       pass_named(pass)),
           benchmark::kMicrosecond);
   for (Workload w : {Workload::kWater, Workload::kSlime, Workload::kBodies})
     sized(benchmark::RegisterBenchmark(name("step", "world_step", w).c_str(), BM_Step, w),

@@ -3,7 +3,6 @@
 // (Algorithm 1) extended to fluids of different densities. See docs/MODEL.md.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -19,21 +18,12 @@ namespace detail {
 struct WorldState;
 }
 
-// The named stages of a substep, in order; timings are kept for each.
-enum class Stage {
-  kEmit,        // sources, drains, lifetimes
-  kGrid,        // counting sort of particles by cell
-  kForces,      // gravity and user forces
-  kViscosity,   // Alg. 5
-  kPredict,     // save previous position, advance
-  kSprings,     // Alg. 4 then Alg. 3
-  kRelaxation,  // Alg. 2
-  kBodies,      // Alg. 6 (rigid bodies)
-  kCollisions,  // walls and static obstacles (6.1, 6.2)
-  kVelocity,    // v = (x - x_prev) / dt, health scan
-  kCount
+// The wall-clock time spent in one stage of the substep, summed since the
+// last reset. The stages and their names: src/sim/substep.cpp.
+struct StageTiming {
+  std::string name;
+  double milliseconds = 0;
 };
-const char* stage_name(Stage stage);
 
 // A radial push (strength > 0) or pull (< 0) in m/s^2 at the centre, falling
 // linearly to zero at the radius. Used by the sandbox's mouse.
@@ -154,8 +144,8 @@ class World {
   bool failed() const;
   const Failure& failure() const;
 
-  // Wall-clock milliseconds spent in each stage, summed since the last reset.
-  std::array<double, static_cast<size_t>(Stage::kCount)> stage_milliseconds() const;
+  // Every stage of the substep in order, with its time.
+  std::vector<StageTiming> stage_timings() const;
   int64_t timed_substeps() const;
   void reset_stage_timings();
 

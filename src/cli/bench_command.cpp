@@ -114,20 +114,20 @@ nlohmann::json run_one(const BenchOptions& o, Workload workload, size_t particle
   j["particle_substeps_per_second"] = med > 0 ? world.particle_count() / (med / 1000.0) : 0.0;
   j["neighbors_per_particle"] = mean_neighbours(world);
   j["rest_neighbors"] = world.rest_neighbour_count();
-  const auto stage = world.stage_milliseconds();
   const double per = 1.0 / std::max<int64_t>(1, world.timed_substeps());
-  auto ms = [&](Stage s) { return stage[static_cast<size_t>(s)] * per; };
-  double total = 0;
-  for (double v : stage)
-    total += v * per;
-  const double named = ms(Stage::kGrid) + ms(Stage::kViscosity) + ms(Stage::kSprings) +
-                       ms(Stage::kRelaxation) + ms(Stage::kBodies);
-  j["stages"] = {{"grid", ms(Stage::kGrid)},       {"viscosity", ms(Stage::kViscosity)},
-                 {"springs", ms(Stage::kSprings)}, {"relaxation", ms(Stage::kRelaxation)},
-                 {"bodies", ms(Stage::kBodies)},   {"other", total - named}};
-  // Every stage of the substep by its own name, "other" split up.
-  for (size_t k = 0; k < static_cast<size_t>(Stage::kCount); ++k)
-    j["stages_detail"][stage_name(static_cast<Stage>(k))] = stage[k] * per;
+  // The stages that dominate by name, the rest as "other"; then every stage.
+  const std::vector<std::string> named = {"grid", "viscosity", "springs", "relaxation", "bodies"};
+  double other = 0;
+  j["stages"] = nlohmann::json::object();
+  for (const StageTiming& stage : world.stage_timings()) {
+    const double ms = stage.milliseconds * per;
+    j["stages_detail"][stage.name] = ms;
+    if (std::find(named.begin(), named.end(), stage.name) != named.end())
+      j["stages"][stage.name] = ms;
+    else
+      other += ms;
+  }
+  j["stages"]["other"] = other;
   j["peak_rss_bytes"] = peak_rss_bytes();
   j["nan_count"] = st.nan_count;
   j["outside_count"] = st.outside_count;

@@ -12,7 +12,6 @@
 #include "ooze/world.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -23,40 +22,13 @@
 #include "body_engine.hpp"
 #include "body_shape.hpp"
 #include "ooze/memory_budget.hpp"
+#include "substep.hpp"
 #include "world_state.hpp"
 
 namespace ooze {
 
 using detail::kNoIndex;
 using detail::WorldState;
-
-const char* stage_name(Stage stage) {
-  switch (stage) {
-    case Stage::kEmit:
-      return "emit";
-    case Stage::kGrid:
-      return "grid";
-    case Stage::kForces:
-      return "forces";
-    case Stage::kViscosity:
-      return "viscosity";
-    case Stage::kPredict:
-      return "predict";
-    case Stage::kSprings:
-      return "springs";
-    case Stage::kRelaxation:
-      return "relaxation";
-    case Stage::kBodies:
-      return "bodies";
-    case Stage::kCollisions:
-      return "collisions";
-    case Stage::kVelocity:
-      return "velocity";
-    case Stage::kCount:
-      break;
-  }
-  return "?";
-}
 
 namespace detail {
 
@@ -527,77 +499,6 @@ int choose_substeps(const WorldState& s) {
   return std::max(static_cast<int>(wanted), set.substeps.min);
 }
 
-class StageTimer {
- public:
-  StageTimer(WorldState& s, Stage stage)
-      : s_(s), stage_(stage), start_(std::chrono::steady_clock::now()) {}
-  ~StageTimer() {
-    s_.stage_ms[static_cast<size_t>(stage_)] +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
-            .count();
-  }
-
- private:
-  WorldState& s_;
-  Stage stage_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// The spring passes walk every particle: only when a particle can have springs
-// (the material table holds spring materials even when no particle uses one).
-bool springs_needed(const WorldState& s) {
-  if (!s.any_springs) return false;
-  if (s.springs.stored() > 0) return true;
-  for (const uint16_t m : s.p.material)
-    if (s.mc[m].springs != SpringMode::kNone) return true;
-  return false;
-}
-
-// One substep of Algorithm 1 (docs/ARCHITECTURE.md section 2). Returns false on
-// failure.
-bool substep(WorldState& s, float dt) {
-  using namespace detail;
-  {
-    StageTimer t(s, Stage::kEmit);
-    emit_and_remove(s, dt);
-  }
-  {
-    StageTimer t(s, Stage::kGrid);
-    sort_by_cell(s);
-  }
-  {
-    StageTimer t(s, Stage::kForces);
-    apply_forces(s, dt);
-  }
-  if (s.any_viscosity) {
-    StageTimer t(s, Stage::kViscosity);
-    apply_viscosity(s, dt);
-  }
-  {
-    StageTimer t(s, Stage::kPredict);
-    predict_positions(s, dt);
-  }
-  if (springs_needed(s)) {
-    StageTimer t(s, Stage::kSprings);
-    relax_springs(s, dt);
-  }
-  {
-    StageTimer t(s, Stage::kRelaxation);
-    relax_density(s, dt);
-  }
-  if (!s.bodies.empty()) {
-    StageTimer t(s, Stage::kBodies);
-    couple_bodies(s, dt);
-  }
-  {
-    StageTimer t(s, Stage::kCollisions);
-    resolve_collisions(s, dt);
-  }
-  StageTimer t(s, Stage::kVelocity);
-  ++s.timed_substeps;
-  return update_velocities(s, dt);
-}
-
 }  // namespace
 
 void World::step() {
@@ -609,7 +510,7 @@ void World::step() {
   // Box2D is rebuilt from the body states every step (body_engine.hpp says why).
   if (!s.bodies.empty()) s.engine = std::make_unique<detail::BodyEngine>(s);
   for (int k = 0; k < n; ++k) {
-    const bool ok = substep(s, dt);
+    const bool ok = detail::run_substep(s, dt);
     s.time += dt;
     if (!ok) {
       s.failed = true;
@@ -825,14 +726,18 @@ const Failure& World::failure() const {
   return state_->failure;
 }
 
-std::array<double, static_cast<size_t>(Stage::kCount)> World::stage_milliseconds() const {
-  return state_->stage_ms;
+std::vector<StageTiming> World::stage_timings() const {
+  std::vector<StageTiming> timings;
+  const detail::SubstepStage* stages = detail::substep_stages();
+  for (size_t k = 0; k < detail::substep_stage_count(); ++k)
+    timings.push_back({stages[k].name, k < state_->stage_ms.size() ? state_->stage_ms[k] : 0.0});
+  return timings;
 }
 int64_t World::timed_substeps() const {
   return state_->timed_substeps;
 }
 void World::reset_stage_timings() {
-  state_->stage_ms.fill(0);
+  state_->stage_ms.assign(detail::substep_stage_count(), 0.0);
   state_->timed_substeps = 0;
 }
 

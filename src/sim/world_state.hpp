@@ -2,7 +2,6 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -122,7 +121,7 @@ struct WorldState {
   std::vector<std::string> messages;
   int threads = 0;
   std::unique_ptr<ThreadPool> pool;
-  std::array<double, static_cast<size_t>(Stage::kCount)> stage_ms{};
+  std::vector<double> stage_ms;  // per entry of the stage table (substep.hpp)
   int64_t timed_substeps = 0;
 
   // Derived from the definition by rebuild_derived().
