@@ -5,6 +5,8 @@
 
 #include <chrono>
 
+#include "invariants.hpp"
+
 namespace ooze::detail {
 
 namespace {
@@ -42,6 +44,7 @@ const SubstepStage kStages[] = {
     {"grid", always,
      [](const SubstepContext& c) {
        sort_by_cell(c.s);
+       if (kCheckInvariants) validate_sort(c.s);
        return true;
      }},
     // v += dt g (Alg. 1 line 3) and the user's push or pull.
@@ -114,6 +117,7 @@ bool run_substep(WorldState& s, float dt) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (!ok) return false;
   }
+  if (kCheckInvariants) validate_world(s);
   return true;
 }
 
