@@ -21,6 +21,13 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(box2d 2.4 REQUIRED)
 
+# Results must not depend on the machine that built them: GCC's default
+# (-ffp-contract=fast) fuses a * b + c into one FMA where the target has it,
+# which rounds once instead of twice, so an -march=native build and a portable
+# one would drift apart bit by bit. Determinism.DamBreakGivesTheGoldenHash
+# pins the result.
+add_compile_options(-ffp-contract=off)
+
 set(OOZE_WARNINGS -Wall -Wextra -Wshadow)
 if(OOZE_WERROR)
   list(APPEND OOZE_WARNINGS -Werror)

@@ -1,6 +1,8 @@
-// Results are bit-identical for any thread count, for fluids and for springs.
+// Results are bit-identical for any thread count, for fluids and for springs,
+// and for any machine that builds them.
 #include <gtest/gtest.h>
 
+#include "ooze/scene.hpp"
 #include "test_support.hpp"
 
 namespace ooze::test {
@@ -53,6 +55,19 @@ TEST(Determinism, TheHashSeesEveryChange) {
   EXPECT_EQ(a.state_hash(), b.state_hash());
   b.step();
   EXPECT_NE(a.state_hash(), b.state_hash());
+}
+
+// The state of dam_break after 1 s, pinned, as Box2D pins its cross-platform
+// hash: a build for any x86-64 CPU (OOZE_NATIVE=OFF) and one for this
+// machine's (-march=native, AVX-512) give the same bits, because nothing
+// rounds differently on either (-ffp-contract=off, no -ffast-math, the same
+// order of every sum; CMakeLists.txt). A change to the solver's results
+// changes this hash: update it in the same commit, and say why there.
+TEST(Determinism, DamBreakGivesTheGoldenHash) {
+  World w(load_scene("dam_break").config);
+  run_seconds(w, 1.0);
+  ASSERT_FALSE(w.failed());
+  EXPECT_EQ(w.state_hash(), 0x2d040bd3a523149cull) << std::hex << w.state_hash();
 }
 
 }  // namespace

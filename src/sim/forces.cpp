@@ -76,12 +76,20 @@ bool update_velocities(WorldState& s, float dt) {
     uint32_t bad = kNoIndex;
     for (size_t i = begin; i < end; ++i) {
       // v = (x - x_prev) / dt, computed as v + corrections / dt (apply_displacements)
+      // The predicted speed is checked too: a wall can take back a velocity
+      // of 1e26 m/s (an absurd gravity) and leave a small one by cancellation.
+      // Such a particle keeps its predicted velocity, so the report names it.
+      // !(v2 <= limit2) also catches NaN.
+      const float predicted2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+      if (!(predicted2 <= limit2)) {
+        if (bad == kNoIndex) bad = static_cast<uint32_t>(i);
+        continue;
+      }
       const float vx = p.vx[i] + s.corr_x[i] * inv_dt;
       const float vy = p.vy[i] + s.corr_y[i] * inv_dt;
       p.vx[i] = vx;
       p.vy[i] = vy;
       const float v2 = vx * vx + vy * vy;
-      // !(v2 <= limit2) also catches NaN.
       if (!(v2 <= limit2) && bad == kNoIndex) bad = static_cast<uint32_t>(i);
     }
     first_bad[begin / kGrain] = bad;
@@ -94,7 +102,8 @@ bool update_velocities(WorldState& s, float dt) {
   bool any_nan = false;
   for (size_t i = 0; i < s.n() && s.failure.particle_ids.size() < 8; ++i) {
     const float v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
-    const bool nan = !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(v2);
+    const bool nan = !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) ||
+                     !std::isfinite(p.vy[i]);
     if (nan || !(v2 <= limit2)) {
       s.failure.particle_ids.push_back(p.id[i]);
       any_nan = any_nan || nan;
