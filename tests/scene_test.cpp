@@ -429,7 +429,7 @@ TEST(SceneErrors, ZeroWhereStrictlyPositiveRequired) {
   EXPECT_EQ(error_of(minimal("\"materials\": [{\"name\": \"oil\", \"color\": [0, 1.5, 0]}]")),
             "test.json:1:82: materials[0].color[1]: must be in [0, 1], got 1.5");
   EXPECT_EQ(error_of(minimal("\"materials\": [{\"name\": \"jelly\", \"tear_ratio\": 0.5}]")),
-            "test.json:1:85: materials[0].tear_ratio: must be 0 (never tears) or > 1, got 0.5");
+            "test.json:1:85: materials[0].tear_ratio: must be 0, or > 1, got 0.5");
 }
 
 TEST(SceneErrors, MissingDomainPointsAtEnclosingObject) {

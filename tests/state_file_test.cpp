@@ -2,10 +2,12 @@
 // are refused with a clear message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <sstream>
 
+#include "sim/world_state.hpp"
 #include "test_support.hpp"
 
 namespace ooze::test {
@@ -109,11 +111,56 @@ TEST(StateFile, RefusesAForgedFileWithAnImpossibleValue) {
   std::string bytes = saved_bytes();
   EXPECT_EQ(load_error(with_valid_checksum(bytes)), "");  // the checksum is computed right
   // The material spring mode of "water" (the first material) sits after its
-  // name, its colour and the five floats before it: set it to 7.
+  // name and its colour: set it to 7.
   const std::string name = "water";
-  const size_t at = bytes.find(name) + name.size() + sizeof(Color) + 5 * sizeof(float);
+  const size_t at = bytes.find(name) + name.size() + sizeof(Color);
   bytes[at] = 7;
   EXPECT_NE(load_error(with_valid_checksum(bytes)).find("spring mode"), std::string::npos);
+}
+
+// The per-id arrays grow with the next id, which a forged file can set to
+// four billion over a handful of particles (found by the state fuzzer: a
+// 1.9 GB allocation). It is held to the memory limit before anything is
+// allocated, and refused with the memory message.
+TEST(StateFile, RefusesANextIdThatWouldTakeTheMachinesMemory) {
+  World w(busy_config());
+  w.step();
+  const uint32_t next_id = w.state().next_id;
+  std::stringstream a, b;
+  w.save(a);
+  w.state().next_id = next_id + 1;  // the next id is where a holds it and b one more
+  w.save(b);
+  std::string bytes = a.str();
+  const std::string other = b.str();
+  size_t at = 0;
+  for (; at + 4 <= std::min(bytes.size(), other.size()); ++at) {
+    uint32_t in_a = 0, in_b = 0;
+    std::memcpy(&in_a, &bytes[at], 4);
+    std::memcpy(&in_b, &other[at], 4);
+    if (in_a == next_id && in_b == next_id + 1) break;
+  }
+  ASSERT_LT(at + 4, bytes.size()) << "the next id was not found in the file";
+  const uint32_t forged = 4000000000u;
+  std::memcpy(&bytes[at], &forged, sizeof forged);
+  const std::string error = load_error(with_valid_checksum(bytes));
+  EXPECT_NE(error.find("needs about"), std::string::npos) << error;
+  EXPECT_NE(error.find("more than the limit"), std::string::npos) << error;
+}
+
+// A material parameter is held to the range a scene holds it to
+// (material_parameters.hpp): water's density, the first declared, made -5.
+TEST(StateFile, RefusesAForgedMaterialParameterOutOfItsRange) {
+  std::string bytes = saved_bytes();
+  const std::string name = "water";
+  const size_t at = bytes.find(name) + name.size() + sizeof(Color) + sizeof(SpringMode);
+  float density = 0;
+  std::memcpy(&density, &bytes[at], sizeof density);
+  ASSERT_EQ(density, 1000.0f);  // the layout is as read here
+  const float forged = -5.0f;
+  std::memcpy(&bytes[at], &forged, sizeof forged);
+  EXPECT_NE(load_error(with_valid_checksum(bytes)).find("\"water\": density must be > 0, got -5"),
+            std::string::npos)
+      << load_error(with_valid_checksum(bytes));
 }
 
 // A stream that cannot seek, as a pipe: load cannot measure it first.

@@ -17,6 +17,7 @@ struct MemoryNeed {
   double grid_cells = 0;           // of the neighbour grid
   int threads = 1;                 // each thread keeps its own count per grid cell
   int materials = 1;               // each pair has its constants
+  double extra_ids = 0;  // ids issued beyond one per particle (a saved world's): index arrays
 };
 
 struct MemoryEstimate {

@@ -26,7 +26,7 @@ struct StageTiming {
 };
 
 // A radial push (strength > 0) or pull (< 0) in m/s^2 at the centre, falling
-// linearly to zero at the radius. Used by the sandbox's mouse.
+// linearly to zero at the radius, applied with gravity every substep.
 struct UserForce {
   bool active = false;
   Vec2 center;
@@ -34,7 +34,7 @@ struct UserForce {
   float strength = 0.0f;
 };
 
-// The sandbox's mouse joint: a damped spring that pulls a point of a body
+// A mouse joint: a damped spring that pulls a point of a body
 // towards a target, as Box2D's b2MouseJoint does (the Box2D world is rebuilt
 // every step, so the joint is a force applied before each substep).
 struct BodyGrab {
@@ -112,7 +112,7 @@ class World {
   const std::vector<BodyState>& bodies() const;
   // Axis-aligned bounds of a body at its current pose.
   void body_bounds(size_t index, Vec2* min, Vec2* max) const;
-  // Adds a body now (the sandbox's B and C keys); returns its index.
+  // Adds a body now, removing the particles inside it; returns its index.
   size_t add_body(const BodyDef& body);
   float cohesion(int a, int b) const;
   // Particle mass of a material: density * spacing^2, kg per metre of depth.
@@ -121,8 +121,9 @@ class World {
   float rest_kernel_density() const;
   int rest_neighbour_count() const;
 
-  // Live edits (the sandbox, --set at run time). Results stay deterministic.
+  // Edits between steps. Results stay deterministic.
   void set_gravity(Vec2 gravity);
+  // Throws std::invalid_argument for a parameter out of its range (material_problem).
   void set_material(int index, const Material& material);
   void set_user_force(const UserForce& force);
   void set_body_grab(const BodyGrab& grab);
@@ -153,6 +154,8 @@ class World {
   uint64_t state_hash() const;
 
   // Whole-state binary save and load; a reloaded world continues bit-identically.
+  // A file of another format version is refused (state_file.cpp gives the layout).
+  static constexpr uint32_t kStateFileVersion = 6;
   void save(std::ostream& out) const;
   static World load(std::istream& in);  // throws StateFileError
   void save_file(const std::string& path) const;

@@ -5,57 +5,27 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "app/sandbox.hpp"
+#include "ooze/material_parameters.hpp"
 
 namespace ooze::app {
 
 namespace {
 
-struct MaterialField {
-  const char* label;
-  float Material::*member;
-  float min, max;
-  const char* format;
-  const char* help;
-  bool logarithmic;
-};
-
-// Every material parameter, with its unit and meaning (docs/SCENES.md).
-const MaterialField kMaterialFields[] = {
-    {"density", &Material::density, 100, 20000, "%.0f kg/m^3",
-     "Mass density: a particle's mass is density x spacing^2. Denser fluids sink.", true},
-    {"stiffness", &Material::stiffness, 1, 2000, "%.0f m^2/s^2",
-     "Pressure stiffness of double density relaxation (Alg. 2); wave speed ~ sqrt(stiffness).",
-     true},
-    {"near stiffness", &Material::near_stiffness, 0, 1000, "%.1f m^2/s^2",
-     "Near-pressure stiffness: keeps particles apart and gives surface tension.", false},
-    {"surface tension", &Material::surface_tension, 0, 1, "%.3f",
-     "Scales the attraction of the relaxation (1 = the paper's full cohesion).", false},
-    {"viscosity (linear)", &Material::viscosity_linear, 0, 5, "%.4f m^2/s",
-     "Linear viscosity sigma h^2 (Alg. 5): a kinematic viscosity.", true},
-    {"viscosity (quadratic)", &Material::viscosity_quadratic, 0, 5, "%.3f",
-     "Quadratic viscosity beta h (Alg. 5): damps fast approach.", false},
-    {"spring stiffness", &Material::spring_stiffness, 0, 500, "%.2f m^2/s^2",
-     "Elastic or plastic springs (Alg. 3, 4): wave speed ~ sqrt(spring stiffness).", true},
-    {"yield (stretch)", &Material::yield_stretch, 0, 1, "%.3f",
-     "Plastic springs: stretch tolerated before the rest length flows (gamma).", false},
-    {"yield (compress)", &Material::yield_compress, 0, 1, "%.3f",
-     "Plastic springs: compression tolerated before the rest length flows.", false},
-    {"plasticity (stretch)", &Material::plasticity_stretch, 0, 100, "%.2f 1/s",
-     "Plastic springs: rate alpha at which the rest length flows when stretched.", false},
-    {"plasticity (compress)", &Material::plasticity_compress, 0, 100, "%.2f 1/s",
-     "Plastic springs: rate at which the rest length flows when compressed.", false},
-    {"tear ratio", &Material::tear_ratio, 0, 10, "%.2f",
-     "Elastic springs break beyond this times their rest length; 0 = never.", false},
-    {"friction", &Material::friction, 0, 1, "%.2f",
-     "Wet friction mu against walls, obstacles and bodies, per 1/30 s of contact.", false},
-    {"stickiness", &Material::stickiness, 0, 10000, "%.0f 1/s^2",
-     "k_stick: pull towards walls, obstacles and bodies within the stick distance.", false},
-    {"stick distance", &Material::stick_distance, 0, 0.2f, "%.3f m",
-     "d_stick: the range of stickiness.", false},
-};
+// The declared units are written as the docs write them (m²/s²); the panel's
+// font has ASCII only, so ² and ³ become ^2 and ^3.
+std::string ascii_unit(const char* unit) {
+  std::string out(unit);
+  for (const auto& [from, to] : {std::pair<const char*, const char*>{"²", "^2"}, {"³", "^3"}})
+    for (size_t at = out.find(from); at != std::string::npos; at = out.find(from))
+      out.replace(at, std::strlen(from), to);
+  return out;
+}
 
 void tooltip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
@@ -186,11 +156,14 @@ void draw_panel(Sandbox& sb) {
     for (size_t m = 0; m < sb.materials_.size(); ++m) {
       Material& mat = sb.materials_[m];
       if (!ImGui::TreeNode(mat.name.c_str())) continue;
+      const Material before = mat;
       bool changed = ImGui::ColorEdit3("colour", &mat.color.r);
-      for (const MaterialField& f : kMaterialFields) {
-        changed |= ImGui::SliderFloat(f.label, &(mat.*f.member), f.min, f.max, f.format,
-                                      f.logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
-        tooltip(f.help);
+      for (const MaterialParameter& p : material_parameters()) {
+        char format[48];
+        std::snprintf(format, sizeof format, "%s %s", p.number_format, ascii_unit(p.unit).c_str());
+        changed |= ImGui::SliderFloat(p.label, &(mat.*p.member), p.slider_min, p.slider_max, format,
+                                      p.logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
+        tooltip(p.help);
       }
       int mode = static_cast<int>(mat.springs);
       if (ImGui::Combo("springs", &mode, "none\0elastic\0plastic\0")) {
@@ -198,10 +171,17 @@ void draw_panel(Sandbox& sb) {
         changed = true;
       }
       tooltip("none: a plain fluid; elastic: springs made at birth; plastic: springs that yield");
+      // A value typed in (Ctrl+click) is held to the scene's ranges: one
+      // out of range is refused with a message, and the last good one kept.
       if (changed) {
-        const Material copy = mat;
-        const int index = static_cast<int>(m);
-        sb.sim_->post([index, copy](World& w) { w.set_material(index, copy); });
+        if (const std::string problem = material_problem(mat); !problem.empty()) {
+          sb.panel_message_ = mat.name + ": " + problem;
+          mat = before;
+        } else {
+          const Material copy = mat;
+          const int index = static_cast<int>(m);
+          sb.sim_->post([index, copy](World& w) { w.set_material(index, copy); });
+        }
       }
       ImGui::TreePop();
     }

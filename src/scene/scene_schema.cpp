@@ -28,32 +28,25 @@ const std::vector<std::string> kTopKeys = {
 
 }  // namespace
 
-const std::vector<FloatField>& material_float_fields() {
-  static const std::vector<FloatField> fields = {
-      {"density", &Material::density, Range::positive()},
-      {"stiffness", &Material::stiffness, Range::non_negative()},
-      {"near_stiffness", &Material::near_stiffness, Range::non_negative()},
-      {"surface_tension", &Material::surface_tension, Range::unit()},
-      {"viscosity_linear", &Material::viscosity_linear, Range::non_negative()},
-      {"viscosity_quadratic", &Material::viscosity_quadratic, Range::non_negative()},
-      {"spring_stiffness", &Material::spring_stiffness, Range::non_negative()},
-      {"yield_stretch", &Material::yield_stretch, Range::unit()},
-      {"yield_compress", &Material::yield_compress, Range::unit()},
-      {"plasticity_stretch", &Material::plasticity_stretch, Range::non_negative()},
-      {"plasticity_compress", &Material::plasticity_compress, Range::non_negative()},
-      {"friction", &Material::friction, Range::unit()},
-      {"stickiness", &Material::stickiness, Range::non_negative()},
-      {"stick_distance", &Material::stick_distance, Range::non_negative()},
-  };
-  return fields;
+Range scene_range(ParameterRange range) {
+  switch (range) {
+    case ParameterRange::kPositive:
+      return Range::positive();
+    case ParameterRange::kUnit:
+      return Range::unit();
+    case ParameterRange::kNonNegative:
+    case ParameterRange::kZeroOrAboveOne:
+      break;
+  }
+  return Range::non_negative();
 }
 
 namespace {
 
 std::vector<std::string> material_keys() {
-  std::vector<std::string> keys = {"name", "base", "color", "springs", "tear_ratio"};
-  for (const FloatField& f : material_float_fields())
-    keys.push_back(f.key);
+  std::vector<std::string> keys = {"name", "base", "color", "springs"};
+  for (const MaterialParameter& p : material_parameters())
+    keys.push_back(p.key);
   return keys;
 }
 
@@ -299,19 +292,21 @@ class SceneReader {
         m.color = {static_cast<float>((*c)[0]), static_cast<float>((*c)[1]),
                    static_cast<float>((*c)[2])};
     }
-    for (const FloatField& f : material_float_fields())
-      if (auto x = o.number(f.key, f.range)) m.*f.member = static_cast<float>(*x);
+    for (const MaterialParameter& p : material_parameters()) {
+      const auto x = o.number(p.key, scene_range(p.range));
+      if (!x) continue;
+      // Checked as the float the World will hold and check again (1e-50 > 0
+      // as a double, 0 as a float), so that check and run agree.
+      const float value = static_cast<float>(*x);
+      if (in_range(p.range, value))
+        m.*p.member = value;
+      else
+        log_.at_value(o.path(p.key), range_requirement(p.range) + ", got " + format_number(*x));
+    }
     if (auto springs = o.choice("springs", {"none", "elastic", "plastic"}))
       m.springs = *springs == "none"      ? SpringMode::kNone
                   : *springs == "elastic" ? SpringMode::kElastic
                                           : SpringMode::kPlastic;
-    if (auto tear = o.number("tear_ratio", Range::non_negative())) {
-      if (*tear != 0 && !(*tear > 1))
-        log_.at_value(o.path("tear_ratio"),
-                      "must be 0 (never tears) or > 1, got " + format_number(*tear));
-      else
-        m.tear_ratio = static_cast<float>(*tear);
-    }
   }
 
   void read_materials(const Json* v) {

@@ -7,21 +7,15 @@
 
 #include "issues.hpp"
 #include "json_reader.hpp"
+#include "ooze/material_parameters.hpp"
 #include "ooze/scene.hpp"
 
 namespace ooze::scene_impl {
 
-// The number fields of a material, in the order the docs list them: the one
-// table both the reader (scene_schema.cpp) and the writer (scene_writer.cpp)
-// go through, so that a field added here is read and written alike. The other
-// material keys ("name", "base", "color", "springs", "tear_ratio") have rules
-// of their own.
-struct FloatField {
-  const char* key;
-  float Material::*member;
-  Range range;
-};
-const std::vector<FloatField>& material_float_fields();
+// The scene reader's range for a declared material parameter
+// (ooze/material_parameters.hpp). "0, or > 1" reads as >= 0 here, and
+// read_material_fields refuses what lies between.
+Range scene_range(ParameterRange range);
 
 // Reads doc into a Scene, recording every problem in log. The result is only
 // meaningful when log stays empty (then config.particles is filled too).

@@ -29,6 +29,7 @@
 
 #include "../sim/world_state.hpp"  // the sources' emitted counts
 #include "json_reader.hpp"
+#include "ooze/material_parameters.hpp"
 #include "ooze/scene.hpp"
 #include "ooze/world.hpp"
 #include "scene_schema.hpp"
@@ -76,10 +77,10 @@ const char* spring_mode_name(SpringMode mode) {
 
 bool same_material(const Material& a, const Material& b) {
   if (a.color.r != b.color.r || a.color.g != b.color.g || a.color.b != b.color.b ||
-      a.springs != b.springs || a.tear_ratio != b.tear_ratio)
+      a.springs != b.springs)
     return false;
-  for (const scene_impl::FloatField& f : scene_impl::material_float_fields())
-    if (a.*f.member != b.*f.member) return false;
+  for (const MaterialParameter& p : material_parameters())
+    if (a.*p.member != b.*p.member) return false;
   return true;
 }
 
@@ -89,10 +90,9 @@ Json material_json(const Material& m) {
   Json j = Json::object();
   j["name"] = m.name;
   j["color"] = Json::array({number(m.color.r), number(m.color.g), number(m.color.b)});
-  for (const scene_impl::FloatField& f : scene_impl::material_float_fields())
-    j[f.key] = number(m.*f.member);
+  for (const MaterialParameter& p : material_parameters())
+    j[p.key] = number(m.*p.member);
   j["springs"] = spring_mode_name(m.springs);
-  j["tear_ratio"] = number(m.tear_ratio);
   return j;
 }
 

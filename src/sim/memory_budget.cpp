@@ -18,6 +18,8 @@ namespace {
 // (peak RSS over particles: 204 for water, 341 for slime), rounded up.
 constexpr double kFluidParticleBytes = 220;
 constexpr double kSpringParticleBytes = 360;
+// An id's entries in the id-to-index map and the spring rows' per-id arrays.
+constexpr double kIdBytes = 16;
 // A grid cell's start offset, each thread's count of it (neighbour_grid.hpp)
 // and the sort's scratch, in 4-byte words: a 20M-cell grid on 2 threads
 // peaked at 313 MB over the process's 10.
@@ -83,7 +85,7 @@ MemoryNeed memory_need(const WorldConfig& c) {
 MemoryEstimate estimate_memory(const MemoryNeed& need) {
   MemoryEstimate e;
   e.particles = (need.particles - need.spring_particles) * kFluidParticleBytes +
-                need.spring_particles * kSpringParticleBytes;
+                need.spring_particles * kSpringParticleBytes + need.extra_ids * kIdBytes;
   e.grid = need.grid_cells * grid_cell_bytes(need.threads);
   e.tables = static_cast<double>(need.materials) * need.materials * kMaterialPairBytes;
   return e;

@@ -3,12 +3,12 @@
 // The row of id a holds the partners' ids and the rest lengths.
 //
 // The spring pass (springs.cpp) rewrites every row each substep: springs
-// yield, break and form. It used to write the new rows beside the old ones,
-// so two copies of every spring were alive, more than half a slime's memory.
-// Rows now live in pages that are recycled as the pass goes: a page goes
-// back to the free list as soon as the pass has read its last row, and the
-// rows written next take it. Only the pages the pass is between are
-// alive twice (PERFORMANCE.md, optimisation 22).
+// yield, break and form. Rows live in pages that are recycled as the pass
+// goes: a page goes back to the free list as soon as the pass has read its
+// last row, and the rows written next take it. So only the pages the pass is
+// between are alive twice; new rows written beside the old ones would keep
+// two copies of every spring, more than half a slime's memory (PERFORMANCE.md,
+// optimisation 22).
 //
 // Threads: during a pass each id's row is read and rewritten by one thread
 // only, and no row written in a pass is read in it. Pages are taken and

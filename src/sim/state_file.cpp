@@ -13,6 +13,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "ooze/material_parameters.hpp"
 #include "ooze/memory_budget.hpp"
 #include "world_state.hpp"
 
@@ -21,9 +22,10 @@ namespace ooze {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-constexpr uint32_t kVersion = 5;  // 2: rigid bodies; 3: springs stored once, by owner id;
-                                  // 4: the relaxation policy; 5: spring stiffness in m^2/s^2,
-                                  // mirror walls
+// 2: rigid bodies; 3: springs stored once, by owner id; 4: the relaxation
+// policy; 5: spring stiffness in m^2/s^2, mirror walls; 6: material
+// parameters in their declared order.
+constexpr uint32_t kVersion = World::kStateFileVersion;
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
 uint64_t fnv1a(const std::string& data) {
@@ -118,26 +120,15 @@ void optional_float(A& ar, std::optional<T>& v) {
   if constexpr (A::kReading) v = has ? std::optional<T>(value) : std::nullopt;
 }
 
+// The material's number parameters in the order of their declaration
+// (material_parameters.hpp): a parameter declared there is saved and loaded.
 template <class A>
 void serialize(A& ar, Material& m) {
   ar.string(m.name);
   ar.scalar(m.color);
-  ar.scalar(m.density);
-  ar.scalar(m.stiffness);
-  ar.scalar(m.near_stiffness);
-  ar.scalar(m.viscosity_linear);
-  ar.scalar(m.viscosity_quadratic);
   ar.scalar(m.springs);
-  ar.scalar(m.spring_stiffness);
-  ar.scalar(m.yield_stretch);
-  ar.scalar(m.yield_compress);
-  ar.scalar(m.plasticity_stretch);
-  ar.scalar(m.plasticity_compress);
-  ar.scalar(m.tear_ratio);
-  ar.scalar(m.friction);
-  ar.scalar(m.stickiness);
-  ar.scalar(m.stick_distance);
-  ar.scalar(m.surface_tension);
+  for (const MaterialParameter& p : material_parameters())
+    ar.scalar(m.*p.member);
 }
 
 template <class A>
@@ -328,10 +319,13 @@ void check_consistency(const detail::WorldState& s, const detail::Springs::Flat&
          "source material out of range");
     need(source_problem(src, set.width, set.height).empty(), "a source's numbers or its nozzle");
   }
-  for (const Material& m : s.materials)
+  for (const Material& m : s.materials) {
     need(m.springs == SpringMode::kNone || m.springs == SpringMode::kElastic ||
              m.springs == SpringMode::kPlastic,
          "material spring mode");
+    const std::string problem = material_problem(m);
+    need(problem.empty(), ("material \"" + m.name + "\": " + problem).c_str());
+  }
   for (const Obstacle& o : s.obstacles)
     need(o.shape == Obstacle::Shape::kBox || o.shape == Obstacle::Shape::kCircle ||
              o.shape == Obstacle::Shape::kSegment,
@@ -416,14 +410,17 @@ void World::save(std::ostream& out) const {
 namespace {
 
 // The world the file holds, held to the memory limit as a scene's is
-// (memory_budget.hpp), before its grid and derived arrays are allocated.
+// (memory_budget.hpp), before its grid, derived arrays and per-id arrays are
+// allocated: the id arrays grow with the next id, which a file can set to
+// four billion over a handful of particles.
 void check_memory(const detail::WorldState& s) {
   WorldConfig c;
   c.settings = s.settings;
   c.materials = s.materials;
   c.sources = s.sources;
-  const std::string problem = memory_problem(
-      memory_need(c, static_cast<double>(s.n()), detail::material_indices_in_use(s)));
+  MemoryNeed need = memory_need(c, static_cast<double>(s.n()), detail::material_indices_in_use(s));
+  need.extra_ids = static_cast<double>(s.next_id) - static_cast<double>(s.n());
+  const std::string problem = memory_problem(need);
   if (!problem.empty()) throw StateFileError("the saved world " + problem);
 }
 

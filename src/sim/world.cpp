@@ -21,6 +21,7 @@
 
 #include "body_engine.hpp"
 #include "body_shape.hpp"
+#include "ooze/material_parameters.hpp"
 #include "ooze/memory_budget.hpp"
 #include "substep.hpp"
 #include "world_state.hpp"
@@ -322,6 +323,10 @@ void validate(const WorldConfig& c) {
        "need 1 to " + std::to_string(kMaxMaterials) + " materials");
   need(static_cast<int64_t>(c.particles.size()) <= s.particle_cap,
        "more particles than the particle cap");
+  for (const Material& m : c.materials) {
+    const std::string problem = material_problem(m);
+    need(problem.empty(), "material \"" + m.name + "\": " + problem);
+  }
   for (const ParticleInit& p : c.particles)
     need(p.material >= 0 && p.material < static_cast<int>(c.materials.size()),
          "particle material out of range");
@@ -637,6 +642,9 @@ void World::set_gravity(Vec2 gravity) {
   state_->settings.gravity = gravity;
 }
 void World::set_material(int index, const Material& material) {
+  const std::string problem = material_problem(material);
+  if (!problem.empty())
+    throw std::invalid_argument("material \"" + material.name + "\": " + problem);
   state_->materials.at(index) = material;
   detail::rebuild_derived(*state_);
 }

@@ -66,9 +66,8 @@ inline float pressure_response(const MaterialConstants& m, float rho, float rho_
 // step (dt^2 kappa = 0.54) and at 20 (0.35) it keeps the density error of 30.
 // Beyond, the excess is scaled down so that a pass does not overshoot: a
 // particle's density is moved by its own pressure and by its neighbours',
-// which overlap it. Measured there with the scale 1 / max(1, c dt^2 kappa):
-// with c = 2 the tank gained 9.5 times its initial energy at 10 substeps, with
-// 3 particles reached 24 m/s at 8; with 4 its energy never rose down to 8.
+// which overlap it. The coupling 4 is the smallest with which the released
+// tank's energy never rises, down to 8 substeps (MODEL.md section 9, item 3).
 constexpr float kPapersPassLimit = 0.35f;
 constexpr float kJacobiCoupling = 4.0f;
 inline float relaxation_softening(float dt2_kappa) {

@@ -28,7 +28,7 @@ uint64_t fnv1a(const std::string& data) {
 
 std::string wrapped(const std::string& payload) {
   const char magic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
-  const uint32_t version = 4;
+  const uint32_t version = ooze::World::kStateFileVersion;
   const uint64_t size = payload.size(), checksum = fnv1a(payload);
   std::string file(magic, sizeof magic);
   file.append(reinterpret_cast<const char*>(&version), sizeof version);
