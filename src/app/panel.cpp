@@ -61,6 +61,7 @@ const char* kBindings[][2] = {
 }  // namespace
 
 void draw_panel(Sandbox& sb) {
+  PanelState& ps = sb.panel();
   const ImGuiIO& io = ImGui::GetIO();
   const float width = std::min(360.0f, io.DisplaySize.x * 0.5f);
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - width, 0));
@@ -69,13 +70,13 @@ void draw_panel(Sandbox& sb) {
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
 
   const auto& scenes = builtin_scenes();
-  if (ImGui::BeginCombo("scene", sb.scene_.name.c_str())) {
+  if (ImGui::BeginCombo("scene", sb.scene_name().c_str())) {
     for (size_t k = 0; k < scenes.size(); ++k) {
       char label[96];
       std::snprintf(label, sizeof label, "%s%s",
                     k < 9 ? std::to_string(k + 1).append("  ").c_str() : "   ",
                     scenes[k].name.c_str());
-      if (ImGui::Selectable(label, scenes[k].name == sb.scene_.name)) {
+      if (ImGui::Selectable(label, scenes[k].name == sb.scene_name())) {
         sb.load_scene_now(load_scene(scenes[k].name));
         sb.action("scene " + scenes[k].name);
       }
@@ -85,12 +86,12 @@ void draw_panel(Sandbox& sb) {
   }
   if (ImGui::Button("Reset (R)")) sb.reset();
   ImGui::SameLine();
-  if (ImGui::Button(sb.paused_ ? "Resume (P)" : "Pause (P)")) {
+  if (ImGui::Button(sb.paused() ? "Resume (P)" : "Pause (P)")) {
     sb.toggle_pause();
   }
   ImGui::SameLine();
-  if (ImGui::Button("Step (N)") && sb.paused_) {
-    sb.sim_->step_once();
+  if (ImGui::Button("Step (N)") && sb.paused()) {
+    sb.step_once();
     sb.action("step");
   }
 
@@ -99,18 +100,18 @@ void draw_panel(Sandbox& sb) {
                           Tool::kGrab, Tool::kBox,   Tool::kCircle};
     for (size_t k = 0; k < 6; ++k) {
       if (k % 3) ImGui::SameLine();
-      if (ImGui::RadioButton(tool_name(tools[k]), sb.tool_ == tools[k])) {
-        sb.tool_ = tools[k];
+      if (ImGui::RadioButton(tool_name(tools[k]), ps.tool == tools[k])) {
+        ps.tool = tools[k];
         sb.action(std::string("tool ") + tool_name(tools[k]));
       }
     }
-    ImGui::SliderFloat("brush", &sb.brush_radius_, 0.02f, 0.5f, "%.2f m");
+    ImGui::SliderFloat("brush", &ps.brush_radius, 0.02f, 0.5f, "%.2f m");
     tooltip("Radius of the emit, erase and push brush (mouse wheel)");
-    if (ImGui::BeginCombo("material", sb.material_names_[sb.material_].c_str())) {
-      for (size_t m = 0; m < sb.material_names_.size(); ++m)
-        if (ImGui::Selectable(sb.material_names_[m].c_str(), static_cast<int>(m) == sb.material_)) {
-          sb.material_ = static_cast<int>(m);
-          sb.action("material " + sb.material_names_[m]);
+    if (ImGui::BeginCombo("material", sb.material_names()[ps.material].c_str())) {
+      for (size_t m = 0; m < sb.material_names().size(); ++m)
+        if (ImGui::Selectable(sb.material_names()[m].c_str(), static_cast<int>(m) == ps.material)) {
+          ps.material = static_cast<int>(m);
+          sb.action("material " + sb.material_names()[m]);
         }
       ImGui::EndCombo();
     }
@@ -118,22 +119,22 @@ void draw_panel(Sandbox& sb) {
   }
 
   if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::Checkbox("surface", &sb.view_.surface);
+    ImGui::Checkbox("surface", &ps.view.surface);
     ImGui::SameLine();
-    ImGui::Checkbox("particles (O)", &sb.view_.particles);
+    ImGui::Checkbox("particles (O)", &ps.view.particles);
     ImGui::SameLine();
-    ImGui::Checkbox("density (D)", &sb.view_.density);
-    ImGui::Checkbox("velocity (V)", &sb.view_.velocity);
+    ImGui::Checkbox("density (D)", &ps.view.density);
+    ImGui::Checkbox("velocity (V)", &ps.view.velocity);
     ImGui::SameLine();
-    ImGui::Checkbox("springs (S)", &sb.view_.springs);
+    ImGui::Checkbox("springs (S)", &ps.view.springs);
     ImGui::SameLine();
-    ImGui::Checkbox("grid (G)", &sb.view_.grid);
-    ImGui::SliderFloat("white at", &sb.view_.white_speed, 0.5f, 20.0f, "%.1f m/s");
+    ImGui::Checkbox("grid (G)", &ps.view.grid);
+    ImGui::SliderFloat("white at", &ps.view.white_speed, 0.5f, 20.0f, "%.1f m/s");
     tooltip("Speed at which the fluid's colour turns white");
   }
 
   if (ImGui::CollapsingHeader("Gravity and solver")) {
-    Vec2 g = sb.status_.gravity;
+    Vec2 g = sb.status().gravity;
     if (ImGui::SliderFloat2("gravity", &g.x, -30.0f, 30.0f, "%.2f m/s^2")) sb.set_gravity(g);
     if (ImGui::Button("off")) sb.set_gravity({0, 0});
     ImGui::SameLine();
@@ -142,19 +143,19 @@ void draw_panel(Sandbox& sb) {
     if (ImGui::SliderInt("substeps", &substeps, 0, 64, substeps == 0 ? "auto" : "%d")) {
       SubstepPolicy p;
       p.fixed = substeps;
-      sb.sim_->post([p](World& w) { w.set_substeps(p); });
+      sb.post([p](World& w) { w.set_substeps(p); });
     }
     tooltip("Substeps per 1/60 s step; auto adapts them to the fastest particle and wave speed");
-    int threads = sb.status_.threads;
+    int threads = sb.status().threads;
     const int most = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (ImGui::SliderInt("threads", &threads, 1, most))
-      sb.sim_->post([threads](World& w) { w.set_threads(threads); });
+      sb.post([threads](World& w) { w.set_threads(threads); });
     tooltip("Worker threads of the solver (results are the same for any count)");
   }
 
   if (ImGui::CollapsingHeader("Materials")) {
-    for (size_t m = 0; m < sb.materials_.size(); ++m) {
-      Material& mat = sb.materials_[m];
+    for (size_t m = 0; m < ps.materials.size(); ++m) {
+      Material& mat = ps.materials[m];
       if (!ImGui::TreeNode(mat.name.c_str())) continue;
       const Material before = mat;
       bool changed = ImGui::ColorEdit3("colour", &mat.color.r);
@@ -175,12 +176,12 @@ void draw_panel(Sandbox& sb) {
       // out of range is refused with a message, and the last good one kept.
       if (changed) {
         if (const std::string problem = material_problem(mat); !problem.empty()) {
-          sb.panel_message_ = mat.name + ": " + problem;
+          ps.message = mat.name + ": " + problem;
           mat = before;
         } else {
           const Material copy = mat;
           const int index = static_cast<int>(m);
-          sb.sim_->post([index, copy](World& w) { w.set_material(index, copy); });
+          sb.post([index, copy](World& w) { w.set_material(index, copy); });
         }
       }
       ImGui::TreePop();
@@ -188,30 +189,30 @@ void draw_panel(Sandbox& sb) {
   }
 
   if (ImGui::CollapsingHeader("Bodies")) {
-    ImGui::SliderFloat("body density", &sb.body_density_, 50, 5000, "%.0f kg/m^3",
+    ImGui::SliderFloat("body density", &ps.body_density, 50, 5000, "%.0f kg/m^3",
                        ImGuiSliderFlags_Logarithmic);
     tooltip("Density of the boxes and circles B, C and the spawn buttons drop (water is 1000)");
-    ImGui::SliderFloat("body size", &sb.body_size_, 0.04f, 0.6f, "%.2f m");
-    const Vec2 top{0.5f * sb.snapshot_.width, 0.85f * sb.snapshot_.height};
+    ImGui::SliderFloat("body size", &ps.body_size, 0.04f, 0.6f, "%.2f m");
+    const Vec2 top{0.5f * sb.snapshot().width, 0.85f * sb.snapshot().height};
     if (ImGui::Button("drop a box")) sb.spawn_body(false, top);
     ImGui::SameLine();
     if (ImGui::Button("drop a circle")) sb.spawn_body(true, top);
   }
 
   if (ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen)) {
-    plot("particles", sb.history_.particles, "");
-    plot("kinetic energy", sb.history_.kinetic_energy, "J/m");
-    plot("density error", sb.history_.density_error, "%");
-    plot("step", sb.history_.step_ms, "ms");
+    plot("particles", sb.history().particles, "");
+    plot("kinetic energy", sb.history().kinetic_energy, "J/m");
+    plot("density error", sb.history().density_error, "%");
+    plot("step", sb.history().step_ms, "ms");
   }
 
   if (ImGui::CollapsingHeader("Save and load")) {
-    ImGui::InputText("file", sb.scene_path_, sizeof sb.scene_path_);
-    if (ImGui::Button("Save scene")) sb.save_scene_file(sb.scene_path_);
+    ImGui::InputText("file", ps.scene_path, sizeof ps.scene_path);
+    if (ImGui::Button("Save scene")) sb.save_scene_file(ps.scene_path);
     tooltip("Writes the current state (particles, bodies, materials, gravity) as a scene file");
     ImGui::SameLine();
-    if (ImGui::Button("Load scene")) sb.load_scene_file(sb.scene_path_);
-    if (!sb.panel_message_.empty()) ImGui::TextWrapped("%s", sb.panel_message_.c_str());
+    if (ImGui::Button("Load scene")) sb.load_scene_file(ps.scene_path);
+    if (!ps.message.empty()) ImGui::TextWrapped("%s", ps.message.c_str());
   }
 
   if (ImGui::CollapsingHeader("Help")) {

@@ -141,11 +141,11 @@ Sandbox::~Sandbox() {
 }
 
 void Sandbox::sync_from_world_config() {
-  materials_ = scene_.config.materials;
+  panel_.materials = scene_.config.materials;
   material_names_.clear();
-  for (const Material& m : materials_)
+  for (const Material& m : panel_.materials)
     material_names_.push_back(m.name);
-  material_ = scene_.used_materials.empty() ? 0 : scene_.used_materials.front();
+  panel_.material = scene_.used_materials.empty() ? 0 : scene_.used_materials.front();
   gravity_before_off_ = scene_.config.settings.gravity;
   if (std::hypot(gravity_before_off_.x, gravity_before_off_.y) == 0)
     gravity_before_off_ = {0, -kGravity};
@@ -166,7 +166,7 @@ void Sandbox::load_scene_now(Scene scene) {
 void Sandbox::reset() {
   const WorldConfig config = scene_.config;
   action("reset", sim_->post([config](World& w) { w = World(config); }));
-  materials_ = config.materials;
+  panel_.materials = config.materials;
 }
 
 void Sandbox::set_gravity(Vec2 g) {
@@ -176,10 +176,10 @@ void Sandbox::set_gravity(Vec2 g) {
 void Sandbox::spawn_body(bool circle, Vec2 at) {
   BodyDef b;
   b.shape = circle ? BodyDef::Shape::kCircle : BodyDef::Shape::kBox;
-  b.half_extents = {0.5f * body_size_, 0.5f * body_size_};
-  b.radius = 0.5f * body_size_;
-  b.density = body_density_;
-  const float half = 0.5f * body_size_ + 0.01f;
+  b.half_extents = {0.5f * panel_.body_size, 0.5f * panel_.body_size};
+  b.radius = 0.5f * panel_.body_size;
+  b.density = panel_.body_density;
+  const float half = 0.5f * panel_.body_size + 0.01f;
   b.position = {std::clamp(at.x, half, snapshot_.width - half),
                 std::clamp(at.y, half, snapshot_.height - half)};
   const size_t count = status_.bodies;
@@ -187,7 +187,7 @@ void Sandbox::spawn_body(bool circle, Vec2 at) {
   // The panel's values are checked as a scene's are: a refused one is a
   // message, never an exception on the simulation thread.
   if (const std::string problem = body_problem(b); !problem.empty()) {
-    panel_message_ = "cannot drop the body: " + problem;
+    panel_.message = "cannot drop the body: " + problem;
     return;
   }
   action(circle ? "body circle" : "body box", sim_->post([b](World& w) { w.add_body(b); }));
@@ -208,22 +208,22 @@ void Sandbox::save_scene_file(const std::string& path) {
       result->set_value("cannot save: " + std::string(e.what()));
     }
   });
-  panel_message_ = "saving " + path;
+  panel_.message = "saving " + path;
   action("save " + path, seq);
 }
 
 void Sandbox::load_scene_file(const std::string& path) {
   try {
     load_scene_now(load_scene(path));
-    panel_message_ = "loaded " + path;
+    panel_.message = "loaded " + path;
     action("load " + path);
   } catch (const SceneLoadError& e) {
     std::string text;
     for (const SceneIssue& issue : e.issues())
       text += issue.format() + "\n";
-    panel_message_ = text;
+    panel_.message = text;
   } catch (const std::exception& e) {
-    panel_message_ = path + ": " + e.what();
+    panel_.message = path + ": " + e.what();
   }
 }
 
@@ -259,8 +259,8 @@ Vec2 Sandbox::mouse_world() const {
 
 void Sandbox::change_material(int delta) {
   const int n = static_cast<int>(material_names_.size());
-  material_ = ((material_ + delta) % n + n) % n;
-  action("material " + material_names_[material_]);
+  panel_.material = ((panel_.material + delta) % n + n) % n;
+  action("material " + material_names_[panel_.material]);
 }
 
 void Sandbox::handle_key(SDL_Keycode key) {
@@ -302,7 +302,7 @@ void Sandbox::handle_key(SDL_Keycode key) {
       break;
     case SDLK_e: {
       const Vec2 at = mouse_world();
-      const float r = brush_radius_;
+      const float r = panel_.brush_radius;
       erase_key_down_ = true;
       action("erase", sim_->post([at, r](World& w) { w.remove_particles_in_circle(at, r); }));
       break;
@@ -330,26 +330,26 @@ void Sandbox::handle_key(SDL_Keycode key) {
       recording_toggle_due_ = true;
       break;
     case SDLK_d:
-      view_.density = !view_.density;
-      action(std::string("view density ") + (view_.density ? "on" : "off"),
-             sim_->set_snapshot_options({view_.density, view_.springs}));
+      panel_.view.density = !panel_.view.density;
+      action(std::string("view density ") + (panel_.view.density ? "on" : "off"),
+             sim_->set_snapshot_options({panel_.view.density, panel_.view.springs}));
       break;
     case SDLK_v:
-      view_.velocity = !view_.velocity;
-      action(std::string("view velocity ") + (view_.velocity ? "on" : "off"));
+      panel_.view.velocity = !panel_.view.velocity;
+      action(std::string("view velocity ") + (panel_.view.velocity ? "on" : "off"));
       break;
     case SDLK_o:
-      view_.particles = !view_.particles;
-      action(std::string("view particles ") + (view_.particles ? "on" : "off"));
+      panel_.view.particles = !panel_.view.particles;
+      action(std::string("view particles ") + (panel_.view.particles ? "on" : "off"));
       break;
     case SDLK_s:
-      view_.springs = !view_.springs;
-      action(std::string("view springs ") + (view_.springs ? "on" : "off"),
-             sim_->set_snapshot_options({view_.density, view_.springs}));
+      panel_.view.springs = !panel_.view.springs;
+      action(std::string("view springs ") + (panel_.view.springs ? "on" : "off"),
+             sim_->set_snapshot_options({panel_.view.density, panel_.view.springs}));
       break;
     case SDLK_g:
-      view_.grid = !view_.grid;
-      action(std::string("view grid ") + (view_.grid ? "on" : "off"));
+      panel_.view.grid = !panel_.view.grid;
+      action(std::string("view grid ") + (panel_.view.grid ? "on" : "off"));
       break;
     case SDLK_TAB:
       panel_visible_ = !panel_visible_;
@@ -389,10 +389,10 @@ void Sandbox::handle_event(const SDL_Event& e) {
       break;
     case SDL_MOUSEWHEEL:
       if (!io.WantCaptureMouse) {
-        brush_radius_ =
-            std::clamp(brush_radius_ * (e.wheel.y > 0 ? 1.15f : 1 / 1.15f), 0.02f, 0.5f);
+        panel_.brush_radius =
+            std::clamp(panel_.brush_radius * (e.wheel.y > 0 ? 1.15f : 1 / 1.15f), 0.02f, 0.5f);
         char text[48];
-        std::snprintf(text, sizeof text, "brush %.3f m", brush_radius_);
+        std::snprintf(text, sizeof text, "brush %.3f m", panel_.brush_radius);
         action(text);
       }
       break;
@@ -403,9 +403,9 @@ void Sandbox::handle_event(const SDL_Event& e) {
       const Vec2 at = mouse_world();
       last_drag_world_ = at;
       if (e.button.button == SDL_BUTTON_LEFT) {
-        if (tool_ == Tool::kBox || tool_ == Tool::kCircle) {
-          spawn_body(tool_ == Tool::kCircle, at);
-        } else if (tool_ == Tool::kGrab) {
+        if (panel_.tool == Tool::kBox || panel_.tool == Tool::kCircle) {
+          spawn_body(panel_.tool == Tool::kCircle, at);
+        } else if (panel_.tool == Tool::kGrab) {
           right_down_ = true;  // the left button grabs like the right one
         } else {
           left_down_ = true;
@@ -446,10 +446,10 @@ void Sandbox::handle_event(const SDL_Event& e) {
         left_down_ = false;
         // The status line waits for the last emission to have run, and then
         // says how many particles the drag added (write_status).
-        if (tool_ == Tool::kEmit && emitted_) action("emit", sim_->post([](World&) {}));
+        if (panel_.tool == Tool::kEmit && emitted_) action("emit", sim_->post([](World&) {}));
       }
       if ((e.button.button == SDL_BUTTON_RIGHT ||
-           (e.button.button == SDL_BUTTON_LEFT && tool_ == Tool::kGrab)) &&
+           (e.button.button == SDL_BUTTON_LEFT && panel_.tool == Tool::kGrab)) &&
           right_down_) {
         right_down_ = false;
         const bool was_grabbing = grabbing_;
@@ -472,17 +472,17 @@ void Sandbox::frame_input(double dt) {
   const float speed = std::sqrt(dot(drag, drag));
   if (speed > kMaxEmitSpeed) drag = drag * (kMaxEmitSpeed / speed);
   last_drag_world_ = at;
-  const float r = brush_radius_;
-  if (left_down_ && tool_ == Tool::kEmit) {
-    const int material = material_;
+  const float r = panel_.brush_radius;
+  if (left_down_ && panel_.tool == Tool::kEmit) {
+    const int material = panel_.material;
     auto counter = emitted_;
     sim_->post([at, r, drag, material, counter](World& w) {
       *counter += emit_disc(w, at, r, drag, material);
     });
   }
-  if ((left_down_ && tool_ == Tool::kErase) || erase_key_down_)
+  if ((left_down_ && panel_.tool == Tool::kErase) || erase_key_down_)
     sim_->post([at, r](World& w) { w.remove_particles_in_circle(at, r); });
-  const bool pushing = (left_down_ && tool_ == Tool::kPush) || (right_down_ && !grabbing_);
+  const bool pushing = (left_down_ && panel_.tool == Tool::kPush) || (right_down_ && !grabbing_);
   if (pushing)
     sim_->post([at, r](World& w) {
       UserForce f;
@@ -510,19 +510,19 @@ void Sandbox::write_status(const char* event) {
   line.bodies = status_.bodies;
   line.gravity = status_.gravity;
   line.paused = paused_;
-  line.material = material_names_.empty() ? "" : material_names_[material_];
-  line.tool = tool_name(tool_);
+  line.material = material_names_.empty() ? "" : material_names_[panel_.material];
+  line.tool = tool_name(panel_.tool);
   line.last_action = last_action_;
   if (last_action_ == "emit" && emitted_)
     line.last_action = "emit " + std::to_string(emitted_->load()) + " particles";
   line.scene = scene_.name;
   line.screenshot = last_screenshot_;
-  if (view_.surface) line.views.push_back("surface");
-  if (view_.particles) line.views.push_back("particles");
-  if (view_.density) line.views.push_back("density");
-  if (view_.velocity) line.views.push_back("velocity");
-  if (view_.springs) line.views.push_back("springs");
-  if (view_.grid) line.views.push_back("grid");
+  if (panel_.view.surface) line.views.push_back("surface");
+  if (panel_.view.particles) line.views.push_back("particles");
+  if (panel_.view.density) line.views.push_back("density");
+  if (panel_.view.velocity) line.views.push_back("velocity");
+  if (panel_.view.springs) line.views.push_back("springs");
+  if (panel_.view.grid) line.views.push_back("grid");
   status_file_.write(line);
 }
 
@@ -586,8 +586,8 @@ void Sandbox::draw_hud() {
                 status_.sim_time);
   lines.push_back(text);
   std::snprintf(text, sizeof text, "material %s   tool %s   brush %.2f m",
-                material_names_.empty() ? "" : material_names_[material_].c_str(), tool_name(tool_),
-                brush_radius_);
+                material_names_.empty() ? "" : material_names_[panel_.material].c_str(),
+                tool_name(panel_.tool), panel_.brush_radius);
   lines.push_back(text);
   if (paused_) lines.push_back("PAUSED (P resumes, N steps)");
   if (!paused_ && status_.realtime_ratio < 0.95 && status_.sim_time > 0.5) {
@@ -598,14 +598,14 @@ void Sandbox::draw_hud() {
   if (recording_) lines.push_back("REC " + recording_path_);
   const render::Region region = picture_region();
   render::draw_text_block(lines, region);
-  render::draw_legends(*renderer_, view_, region);
+  render::draw_legends(*renderer_, panel_.view, region);
 }
 
 void Sandbox::draw_frame() {
   int w = 0, h = 0;
   SDL_GL_GetDrawableSize(window_, &w, &h);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  renderer_->draw(snapshot_, view_, w, h, picture_region());
+  renderer_->draw(snapshot_, panel_.view, w, h, picture_region());
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplSDL2_NewFrame();
   ImGui::NewFrame();
@@ -615,8 +615,8 @@ void Sandbox::draw_frame() {
     // The brush, where the mouse acts.
     int ww = 0, wh = 0;
     SDL_GetWindowSize(window_, &ww, &wh);
-    const float r =
-        brush_radius_ * renderer_->pixels_per_metre() * (ww > 0 ? static_cast<float>(ww) / w : 1);
+    const float r = panel_.brush_radius * renderer_->pixels_per_metre() *
+                    (ww > 0 ? static_cast<float>(ww) / w : 1);
     ImGui::GetForegroundDrawList()->AddCircle(
         ImVec2(static_cast<float>(mouse_x_), static_cast<float>(mouse_y_)), r,
         IM_COL32(255, 255, 255, 120), 32, 1.5f);
@@ -639,12 +639,12 @@ int Sandbox::run() {
     const double now = now_seconds();
     frame_input(now - last);
     last = now;
-    sim_->set_snapshot_options({view_.density, view_.springs});
+    sim_->set_snapshot_options({panel_.view.density, panel_.view.springs});
     sim_->take_snapshot(&snapshot_);
     status_ = sim_->status();
     if (save_result_.valid() &&
         save_result_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
-      panel_message_ = save_result_.get();
+      panel_.message = save_result_.get();
     if (now - fps_window_start >= 0.25) {
       fps_ = fps_frames / (now - fps_window_start);
       fps_window_start = now;

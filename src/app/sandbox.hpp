@@ -8,6 +8,7 @@
 #include <SDL.h>
 
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <optional>
@@ -41,6 +42,18 @@ struct History {
   void add(const SimStatus& s);
 };
 
+// What the panel edits and the sandbox reads for input and drawing.
+struct PanelState {
+  render::ViewOptions view;
+  Tool tool = Tool::kEmit;
+  int material = 0;
+  std::vector<Material> materials;  // the panel's copy for editing
+  float brush_radius = 0.06f;
+  float body_density = 500.0f, body_size = 0.16f;
+  std::string message;  // the last outcome (save, load, a refused value)
+  char scene_path[256] = "my_scene.json";
+};
+
 class Sandbox {
  public:
   // Throws std::runtime_error when the window or the context cannot be made.
@@ -49,6 +62,16 @@ class Sandbox {
   int run();  // until Esc or the window closes; the exit code
 
   // --- used by the panel (panel.cpp) ---
+  PanelState& panel() { return panel_; }
+  const SimStatus& status() const { return status_; }
+  const render::Snapshot& snapshot() const { return snapshot_; }
+  const History& history() const { return history_; }
+  const std::vector<std::string>& material_names() const { return material_names_; }
+  const std::string& scene_name() const { return scene_.name; }
+  bool paused() const { return paused_; }
+  // A command for the simulation thread, run between steps in order.
+  void post(std::function<void(World&)> command) { sim_->post(std::move(command)); }
+  void step_once() { sim_->step_once(); }  // while paused
   void load_scene_now(Scene scene);
   void reset();
   void toggle_pause();
@@ -58,27 +81,20 @@ class Sandbox {
   void load_scene_file(const std::string& path);
   void action(const std::string& text, uint64_t after_command = 0);
 
+ private:
   SandboxOptions options_;
   Scene scene_;  // the scene as loaded, for R
   std::unique_ptr<SimRunner> sim_;
   SimStatus status_;
   render::Snapshot snapshot_;
-  render::ViewOptions view_;
-  Tool tool_ = Tool::kEmit;
-  int material_ = 0;
+  PanelState panel_;
   std::vector<std::string> material_names_;
-  std::vector<Material> materials_;  // the panel's copy for editing
-  float brush_radius_ = 0.06f;
-  float body_density_ = 500.0f, body_size_ = 0.16f;
   Vec2 gravity_before_off_{0, -9.81f};
   bool panel_visible_ = true, paused_ = false;
   double fps_ = 0;
   History history_;
-  std::string panel_message_;
-  char scene_path_[256] = "my_scene.json";
   std::future<std::string> save_result_;  // the outcome of the last Save
 
- private:
   void handle_event(const SDL_Event& e);
   void handle_key(SDL_Keycode key);
   void frame_input(double dt);
