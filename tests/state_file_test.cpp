@@ -147,6 +147,18 @@ TEST(StateFile, RefusesANextIdThatWouldTakeTheMachinesMemory) {
   EXPECT_NE(error.find("more than the limit"), std::string::npos) << error;
 }
 
+// Found by the state fuzzer: two particles with one id passed the checks, and
+// the first spring pass read past the end of the spring pages.
+TEST(StateFile, RefusesTwoParticlesWithOneId) {
+  World w(busy_config());
+  w.step();
+  w.state().p.id[1] = w.state().p.id[0];
+  std::stringstream file;
+  w.save(file);
+  EXPECT_NE(load_error(file.str()).find("two particles with one id"), std::string::npos)
+      << load_error(file.str());
+}
+
 // A material parameter is held to the range a scene holds it to
 // (material_parameters.hpp): water's density, the first declared, made -5.
 TEST(StateFile, RefusesAForgedMaterialParameterOutOfItsRange) {

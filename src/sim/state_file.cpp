@@ -346,12 +346,22 @@ void check_consistency(const detail::WorldState& s, const detail::Springs::Flat&
   for (uint32_t c : sp.count)
     total += c;
   need(total == sp.partner.size() && sp.rest.size() == sp.partner.size(), "spring arrays");
+  // Ids are unique: the id-to-index map and every spring row rely on it.
+  std::vector<uint32_t> ids(p.id);
+  std::sort(ids.begin(), ids.end());
+  need(std::adjacent_find(ids.begin(), ids.end()) == ids.end(), "two particles with one id");
+  // A removed particle's row goes with it (its partners may still be gone:
+  // the next spring pass drops those springs).
   uint64_t at = 0;
-  for (uint32_t a = 0; a < sp.count.size(); ++a)
+  for (uint32_t a = 0; a < sp.count.size(); ++a) {
+    need(sp.count[a] == 0 || std::binary_search(ids.begin(), ids.end(), a),
+         "springs of a particle that is gone");
     for (uint32_t k = 0; k < sp.count[a]; ++k, ++at) {
       const uint32_t partner = sp.partner[at];
       need(partner < s.next_id && partner > a, "spring partner id");
+      need(std::isfinite(sp.rest[at]) && sp.rest[at] >= 0, "spring rest length");
     }
+  }
 }
 
 // The header's payload size against what a seekable stream holds after the
