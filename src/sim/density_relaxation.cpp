@@ -108,6 +108,32 @@ struct PassPressures {
 
 }  // namespace
 
+// What a particle is pushed by besides other particles: the body boundary's
+// table (MODEL.md section 13), kept per particle for the body's reaction, and
+// the walls' mirror images when mirror_walls is on (section 7). A net pull
+// from the body is scaled by the material's attraction factor, as a pair's.
+void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
+                               const float* pressure, const float* pressure_near, float dt2,
+                               float* dx, float* dy) {
+  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
+    const BoundaryTable& t = s.boundary_table;
+    const float dist = s.boundary_distance[i];
+    const size_t mi = s.p.material[i];
+    float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
+                     pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
+    d = d < 0 ? d * s.pair_attraction[mi * s.nmat() + mi] : d;
+    s.boundary_push_x[i] = d * s.boundary_nx[i];
+    s.boundary_push_y[i] = d * s.boundary_ny[i];
+    *dx += s.boundary_push_x[i];
+    *dy += s.boundary_push_y[i];
+  }
+  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
+    const Vec2 wall = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
+    *dx += wall.x;
+    *dy += wall.y;
+  }
+}
+
 void relaxation_displacements(WorldState& s, float dt, int iteration) {
   const size_t n = s.n();
   const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
@@ -245,23 +271,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + below_x[i], dy_sum = disp_y[i] + below_y[i];
-      if (near_bodies && s.boundary_body[i] >= 0) {
-        const BoundaryTable& t = s.boundary_table;
-        const float dist = s.boundary_distance[i];
-        const size_t mi = mat[i];
-        float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
-                         pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
-        d = d < 0 ? d * attraction[mi * nm + mi] : d;
-        s.boundary_push_x[i] = d * s.boundary_nx[i];
-        s.boundary_push_y[i] = d * s.boundary_ny[i];
-        dx_sum += s.boundary_push_x[i];
-        dy_sum += s.boundary_push_y[i];
-      }
-      if (mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
-        const Vec2 push = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
-        dx_sum += push.x;
-        dy_sum += push.y;
-      }
+      add_boundary_displacement(s, i, x, y, pressure, pressure_near, dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

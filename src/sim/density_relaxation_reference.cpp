@@ -133,22 +133,8 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
           }
         });
       }
-      if (near_bodies && s.boundary_body[i] >= 0) {
-        const BoundaryTable& t = s.boundary_table;
-        const float dist = s.boundary_distance[i];
-        float d = dt2 * (p_i * BoundaryTable::lookup(t.push, t.step, dist) +
-                         p_near_i * BoundaryTable::lookup(t.near_push, t.step, dist));
-        d = d < 0 ? d * attraction[mi * nm + mi] : d;
-        s.boundary_push_x[i] = d * s.boundary_nx[i];
-        s.boundary_push_y[i] = d * s.boundary_ny[i];
-        dx_sum += s.boundary_push_x[i];
-        dy_sum += s.boundary_push_y[i];
-      }
-      if (mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
-        const Vec2 push = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
-        dx_sum += push.x;
-        dy_sum += push.y;
-      }
+      // Scalar in both passes: shared, not compared.
+      add_boundary_displacement(s, i, x, y, pressure, pressure_near, dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

@@ -275,6 +275,12 @@ void add_wall_images(const WorldState& s, size_t i, const float* x, const float*
                      float* rho_near);
 Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
                      const float* pressure, const float* pressure_near, float dt2);
+// Adds to (dx, dy) the push of the body boundary and then of the wall images
+// on particle i, with the pass's pressures; fills boundary_push_x/y[i] near a
+// body (density_relaxation.cpp).
+void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
+                               const float* pressure, const float* pressure_near, float dt2,
+                               float* dx, float* dy);
 void find_body_boundaries(WorldState& s);                // body_boundary.cpp
 void apply_boundary_reactions(WorldState& s, float dt);  // body_boundary.cpp
 void couple_bodies(WorldState& s, float dt);             // body_coupling.cpp
