@@ -188,6 +188,7 @@ void Sandbox::spawn_body(bool circle, Vec2 at) {
   // message, never an exception on the simulation thread.
   if (const std::string problem = body_problem(b); !problem.empty()) {
     panel_.message = "cannot drop the body: " + problem;
+    action(circle ? "circle refused" : "box refused");
     return;
   }
   action(circle ? "body circle" : "body box", sim_->post([b](World& w) { w.add_body(b); }));
@@ -517,6 +518,7 @@ void Sandbox::write_status(const char* event) {
     line.last_action = "emit " + std::to_string(emitted_->load()) + " particles";
   line.scene = scene_.name;
   line.screenshot = last_screenshot_;
+  line.panel_message = panel_.message;
   if (panel_.view.surface) line.views.push_back("surface");
   if (panel_.view.particles) line.views.push_back("particles");
   if (panel_.view.density) line.views.push_back("density");

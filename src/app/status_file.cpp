@@ -26,6 +26,7 @@ void StatusFile::write(const StatusLine& s) {
   j["views"] = s.views;
   j["tool"] = s.tool;
   j["last_action"] = s.last_action;
+  j["panel_message"] = s.panel_message;
   j["scene"] = s.scene;
   j["screenshot"] = s.screenshot.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.screenshot);
   out_ << j.dump() << "\n";

@@ -18,6 +18,7 @@ struct StatusLine {
   Vec2 gravity;
   bool paused = false;
   std::string material, tool, last_action, scene, screenshot;
+  std::string panel_message;  // the panel's last outcome (a refused value, a save)
   std::vector<std::string> views;
 };
 

@@ -28,7 +28,14 @@ GRAVITY = 9.81
 FIRST_LINE_TIMEOUT = 20.0  # the app may compile shaders on a software GL
 INPUT_TIMEOUT = 5.0  # how long an input may take to show up in the status file
 STATUS_FIELDS = ("event", "time", "sim_time", "fps", "particles", "bodies", "gravity",
-                 "paused", "material", "views", "tool", "last_action", "scene", "screenshot")
+                 "paused", "material", "views", "tool", "last_action", "scene", "screenshot",
+                 "panel_message")
+# The panel (panel.cpp) is 360 px wide at the window's right edge, its rows
+# 23 px apart. At the start the Tools and Views headers are open and the
+# others closed, so the Bodies header is the 15th row, at y = 335, and once
+# open its "body size" slider is two rows below.
+PANEL_LABEL_X, PANEL_SLIDER_X = 307, 236  # from the right edge
+BODIES_HEADER_Y, BODY_SIZE_Y = 335, 381
 
 results = []  # (name, passed, reason)
 
@@ -497,6 +504,45 @@ def check_body(s):
           % (before, before + 1, seen))
 
 
+def click(s, x, y, ctrl=False):
+    s.xdo.move(x, y)
+    time.sleep(0.15)
+    if ctrl:
+        s.xdo.run("keydown", "ctrl", check_rc=True)
+    s.xdo.down(1)
+    time.sleep(0.05)
+    s.xdo.up(1)
+    if ctrl:
+        s.xdo.run("keyup", "ctrl", check_rc=True)
+    time.sleep(0.3)
+
+
+def check_panel_refuses_a_tiny_body(s):
+    """h. A body size typed into the panel (Ctrl+click, 0.001 m, below Box2D's
+    linear slop) is held to the scene's rule: B then says why in the panel
+    and drops nothing, and the app goes on."""
+    before = s.status.last()["bodies"]
+    w, h = s.xdo.size()
+    click(s, w - PANEL_LABEL_X, BODIES_HEADER_Y)
+    click(s, w - PANEL_SLIDER_X, BODY_SIZE_Y, ctrl=True)
+    s.xdo.run("type", "--delay", "60", "0.001", check_rc=True)
+    # Held over a frame: Dear ImGui 1.86 reads the keys' state once a frame,
+    # so a press and release between two frames would be missed.
+    s.xdo.run("keydown", "Return", check_rc=True)
+    time.sleep(0.15)
+    s.xdo.run("keyup", "Return", check_rc=True)
+    time.sleep(0.3)
+    s.xdo.move(0.50 * w, 0.25 * h)
+    time.sleep(0.1)
+    line, seen = s.press("b", lambda l: "cannot drop the body" in l.get("panel_message", ""))
+    check("h.tiny_body_refused", line,
+          "no status line with the panel's refusal after B with a typed size of 0.001 m; %s"
+          % seen)
+    check("h.no_body_added", line is not None and line["bodies"] == before,
+          "bodies went %d -> %s" % (before, line and line["bodies"]))
+    check("h.app_still_running", s.app.poll() is None, "the app exited with %s" % s.app.poll())
+
+
 def check_reset(s, first, start_count):
     """g. R brings the particle count back to the start's, i.e. the first
     status line's (start_count: the count seen when paused at start, for
@@ -567,6 +613,7 @@ def run_session(ooze, workdir, xvfb):
         for step in (lambda: check_start_picture(s, first), lambda: check_gravity(s),
                      lambda: check_material(s), lambda: check_views(s),
                      lambda: check_emit(s), lambda: check_body(s),
+                     lambda: check_panel_refuses_a_tiny_body(s),
                      lambda: check_reset(s, first, s.start_count), lambda: check_quit(s)):
             if app.poll() is not None:
                 check("app.still_running", False,
