@@ -178,6 +178,7 @@ void draw_panel(Sandbox& sb) {
         if (const std::string problem = material_problem(mat); !problem.empty()) {
           ps.message = mat.name + ": " + problem;
           mat = before;
+          sb.action("material value refused");
         } else {
           const Material copy = mat;
           const int index = static_cast<int>(m);

@@ -36,6 +36,10 @@ STATUS_FIELDS = ("event", "time", "sim_time", "fps", "particles", "bodies", "gra
 # open its "body size" slider is two rows below.
 PANEL_LABEL_X, PANEL_SLIDER_X = 307, 236  # from the right edge
 BODIES_HEADER_Y, BODY_SIZE_Y = 335, 381
+# Then the Materials header, the row above; once open, its first material
+# (water) is the row below it, and water's density slider two rows further,
+# after its colour.
+MATERIALS_HEADER_Y, WATER_NODE_Y, WATER_DENSITY_Y = 312, 335, 381
 
 results = []  # (name, passed, reason)
 
@@ -524,14 +528,7 @@ def check_panel_refuses_a_tiny_body(s):
     before = s.status.last()["bodies"]
     w, h = s.xdo.size()
     click(s, w - PANEL_LABEL_X, BODIES_HEADER_Y)
-    click(s, w - PANEL_SLIDER_X, BODY_SIZE_Y, ctrl=True)
-    s.xdo.run("type", "--delay", "60", "0.001", check_rc=True)
-    # Held over a frame: Dear ImGui 1.86 reads the keys' state once a frame,
-    # so a press and release between two frames would be missed.
-    s.xdo.run("keydown", "Return", check_rc=True)
-    time.sleep(0.15)
-    s.xdo.run("keyup", "Return", check_rc=True)
-    time.sleep(0.3)
+    type_into_slider(s, w - PANEL_SLIDER_X, BODY_SIZE_Y, "0.001")
     s.xdo.move(0.50 * w, 0.25 * h)
     time.sleep(0.1)
     line, seen = s.press("b", lambda l: "cannot drop the body" in l.get("panel_message", ""))
@@ -541,6 +538,34 @@ def check_panel_refuses_a_tiny_body(s):
     check("h.no_body_added", line is not None and line["bodies"] == before,
           "bodies went %d -> %s" % (before, line and line["bodies"]))
     check("h.app_still_running", s.app.poll() is None, "the app exited with %s" % s.app.poll())
+
+
+def type_into_slider(s, x, y, text):
+    """Ctrl+click a slider to edit it as text, type, and confirm with Enter
+    (held over a frame: Dear ImGui 1.86 reads the keys' state once a frame,
+    so a press and release between two frames would be missed)."""
+    click(s, x, y, ctrl=True)
+    s.xdo.run("type", "--delay", "60", "--", text, check_rc=True)
+    s.xdo.run("keydown", "Return", check_rc=True)
+    time.sleep(0.15)
+    s.xdo.run("keyup", "Return", check_rc=True)
+    time.sleep(0.3)
+
+
+def check_panel_refuses_a_negative_density(s):
+    """i. A material value typed into the panel is held to the scene's range:
+    water's density typed as -5 is refused with a message, and the app goes
+    on (it used to end in an uncaught std::invalid_argument)."""
+    w, h = s.xdo.size()
+    since = s.status.mark()
+    click(s, w - PANEL_LABEL_X, MATERIALS_HEADER_Y)
+    click(s, w - PANEL_LABEL_X, WATER_NODE_Y)
+    type_into_slider(s, w - PANEL_SLIDER_X, WATER_DENSITY_Y, "-5")
+    line = s.status.wait_for(lambda l: "density must be > 0" in l.get("panel_message", ""), since)
+    check("i.negative_density_refused", line,
+          "no status line with the refusal of water's density -5; %s"
+          % s.status.describe_since(since))
+    check("i.app_still_running", s.app.poll() is None, "the app exited with %s" % s.app.poll())
 
 
 def check_reset(s, first, start_count):
@@ -614,6 +639,7 @@ def run_session(ooze, workdir, xvfb):
                      lambda: check_material(s), lambda: check_views(s),
                      lambda: check_emit(s), lambda: check_body(s),
                      lambda: check_panel_refuses_a_tiny_body(s),
+                     lambda: check_panel_refuses_a_negative_density(s),
                      lambda: check_reset(s, first, s.start_count), lambda: check_quit(s)):
             if app.poll() is not None:
                 check("app.still_running", False,
