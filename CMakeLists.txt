@@ -12,7 +12,7 @@ option(OOZE_BUILD_TESTS "Build the tests" ON)
 option(OOZE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(OOZE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OOZE_CHECK_INVARIANTS "Check the world's invariants after every substep (on with OOZE_SANITIZE)" OFF)
-option(OOZE_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(OOZE_NATIVE "Optimise the whole library for the build machine's CPU (-march=native), without runtime dispatch" OFF)
 option(OOZE_WERROR "Treat the project's warnings as errors (CI)" OFF)
 option(OOZE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
@@ -28,7 +28,9 @@ find_package(box2d 2.4 REQUIRED)
 # pins the result.
 add_compile_options(-ffp-contract=off)
 
-set(OOZE_WARNINGS -Wall -Wextra -Wshadow)
+# -Wno-psabi: the eight-lane vectors of simd.hpp are passed between internal
+# functions, whose ABI without AVX (the x86-64 copy of the pair kernels) is of no concern.
+set(OOZE_WARNINGS -Wall -Wextra -Wshadow -Wno-psabi)
 if(OOZE_WERROR)
   list(APPEND OOZE_WARNINGS -Werror)
 endif()
@@ -63,6 +65,50 @@ target_link_libraries(ooze_sim PUBLIC Threads::Threads PRIVATE box2d::box2d)
 target_compile_options(ooze_sim PRIVATE ${OOZE_WARNINGS})
 if(OOZE_HAS_MARCH_NATIVE)
   target_compile_options(ooze_sim PRIVATE -march=native)
+endif()
+
+# Runtime dispatch of the pair kernels (src/sim/pair_kernels.hpp): the library
+# is built for plain x86-64, and its vectorised passes once more for AVX2 and
+# for AVX-512, each copy in its own namespace. A copy is linked into one
+# relocatable object whose groups are resolved (--force-group-allocation) and
+# whose symbols are all made local but its kernel table: the inline functions
+# and templates it instantiates, built for its CPU, can then never be picked by
+# the linker for code that runs on a lesser one.
+set(OOZE_PAIR_KERNEL_SOURCES src/sim/collisions.cpp src/sim/density_relaxation.cpp
+    src/sim/springs.cpp src/sim/viscosity.cpp src/sim/pair_kernel_table.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT OOZE_HAS_MARCH_NATIVE)
+  set(OOZE_DISPATCH ON)
+  set(OOZE_BASE_INSTRUCTION_SET "x86-64")
+elseif(OOZE_HAS_MARCH_NATIVE)
+  set(OOZE_BASE_INSTRUCTION_SET "native")
+else()
+  set(OOZE_BASE_INSTRUCTION_SET "portable")
+endif()
+target_compile_definitions(ooze_sim PRIVATE "OOZE_ISA_NAME=\"${OOZE_BASE_INSTRUCTION_SET}\"")
+function(ooze_add_pair_kernels isa)
+  add_library(ooze_pair_kernels_${isa} OBJECT ${OOZE_PAIR_KERNEL_SOURCES})
+  target_include_directories(ooze_pair_kernels_${isa} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(ooze_pair_kernels_${isa} PRIVATE ${OOZE_WARNINGS} ${ARGN})
+  target_compile_definitions(ooze_pair_kernels_${isa} PRIVATE OOZE_ISA=isa_${isa}
+                             "OOZE_ISA_NAME=\"${isa}\"")
+  set_target_properties(ooze_pair_kernels_${isa} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(linked ${CMAKE_CURRENT_BINARY_DIR}/pair_kernels_${isa}_linked.o)
+  set(private ${CMAKE_CURRENT_BINARY_DIR}/pair_kernels_${isa}.o)
+  add_custom_command(
+    OUTPUT ${private}
+    COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${linked}
+            $<TARGET_OBJECTS:ooze_pair_kernels_${isa}>
+    COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=ooze_pair_kernels_isa_${isa} ${linked} ${private}
+    DEPENDS ooze_pair_kernels_${isa} $<TARGET_OBJECTS:ooze_pair_kernels_${isa}>
+    COMMAND_EXPAND_LISTS VERBATIM)
+  target_sources(ooze_sim PRIVATE ${private})
+  set_source_files_properties(${private} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+endfunction()
+if(OOZE_DISPATCH)
+  target_compile_definitions(ooze_sim PRIVATE OOZE_DISPATCH)
+  ooze_add_pair_kernels(avx2 -mavx2 -mfma -mbmi -mbmi2)
+  ooze_add_pair_kernels(avx512 -mavx2 -mfma -mbmi -mbmi2 -mavx512f -mavx512bw -mavx512cd
+                        -mavx512dq -mavx512vl)
 endif()
 # No -ffast-math or -fassociative-math: with them GCC evaluates a pair's terms
 # differently in the vector body and the scalar tail of a loop, which breaks the

@@ -2,6 +2,7 @@
 // and for any machine that builds them.
 #include <gtest/gtest.h>
 
+#include "ooze/instruction_set.hpp"
 #include "ooze/scene.hpp"
 #include "test_support.hpp"
 
@@ -68,6 +69,31 @@ TEST(Determinism, DamBreakGivesTheGoldenHash) {
   run_seconds(w, 1.0);
   ASSERT_FALSE(w.failed());
   EXPECT_EQ(w.state_hash(), 0x2d040bd3a523149cull) << std::hex << w.state_hash();
+}
+
+// The copies of the pair kernels built for each instruction set
+// (src/sim/pair_kernels.hpp) give the same bits: the golden dam break, and
+// fluids with springs, each against the x86-64 copy's result.
+TEST(Determinism, EveryInstructionSetGivesTheGoldenHash) {
+  const std::string chosen = instruction_set();
+  const std::vector<std::string> sets = runnable_instruction_sets();
+  ASSERT_FALSE(sets.empty());
+  ASSERT_EQ(chosen, sets.back()) << "the fastest copy this CPU runs is the default";
+  ASSERT_TRUE(use_instruction_set(sets.front()));
+  const uint64_t jelly = hash_after_steps(2, "jelly", 12), slime = hash_after_steps(2, "slime", 12);
+  for (const std::string& set : sets) {
+    SCOPED_TRACE(set);
+    ASSERT_TRUE(use_instruction_set(set));
+    EXPECT_EQ(instruction_set(), set);
+    World w(load_scene("dam_break").config);
+    run_seconds(w, 1.0);
+    EXPECT_EQ(w.state_hash(), 0x2d040bd3a523149cull) << std::hex << w.state_hash();
+    EXPECT_EQ(hash_after_steps(2, "jelly", 12), jelly);
+    EXPECT_EQ(hash_after_steps(2, "slime", 12), slime);
+  }
+  EXPECT_FALSE(use_instruction_set("no-such-set"));
+  EXPECT_TRUE(use_instruction_set(chosen));
+  EXPECT_EQ(instruction_set(), chosen);
 }
 
 }  // namespace

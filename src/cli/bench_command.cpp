@@ -21,6 +21,7 @@
 #include "cli/bench_realtime.hpp"
 #include "cli/bench_workloads.hpp"
 #include "cli/commands.hpp"
+#include "ooze/instruction_set.hpp"
 #include "ooze/stats.hpp"
 #include "ooze/world.hpp"
 
@@ -40,6 +41,7 @@ struct BenchOptions {
   int warmup_steps = 10;
   int min_substeps = 60;
   std::string json;
+  std::string instruction_set;  // empty: the fastest this CPU runs
 };
 
 // Mean number of neighbours within h, by a grid of cells of h.
@@ -163,6 +165,13 @@ int realtime_bench(const BenchOptions& o, bool particles_given) {
 
 int bench(BenchOptions o, bool particles_given) {
   const char* cmd = "ooze bench";
+  if (!o.instruction_set.empty() && !use_instruction_set(o.instruction_set)) {
+    std::cerr << cmd << ": --instruction-set must be one this CPU runs:";
+    for (const std::string& name : runnable_instruction_sets())
+      std::cerr << " " << name;
+    std::cerr << "; got \"" << o.instruction_set << "\"\n";
+    return kExitBadInput;
+  }
   if (o.workload == "realtime") return realtime_bench(o, particles_given);
   if (!o.spacings.empty() || !o.overrides.empty()) {
     std::cerr << cmd << ": --spacings and --set apply to --workload realtime only\n";
@@ -194,11 +203,11 @@ int bench(BenchOptions o, bool particles_given) {
     }
   }
   std::printf(
-      "ooze bench: %s, %s (%u hardware threads); substeps %s; %d repeats of >= %d "
-      "substeps after %d warm-up steps\n",
+      "ooze bench: %s, %s (%u hardware threads, %s pair kernels); substeps %s; %d repeats of "
+      ">= %d substeps after %d warm-up steps\n",
       o.workload.c_str(), cpu_model().c_str(), std::thread::hardware_concurrency(),
-      o.substeps > 0 ? std::to_string(o.substeps).c_str() : "adaptive", o.repeat, o.min_substeps,
-      o.warmup_steps);
+      instruction_set().c_str(), o.substeps > 0 ? std::to_string(o.substeps).c_str() : "adaptive",
+      o.repeat, o.min_substeps, o.warmup_steps);
   std::printf("%10s %7s %9s %10s %10s %8s %9s %9s %10s  %s\n", "particles", "threads", "substeps",
               "ms/substep", "Mpart-sub/s", "neighb.", "dens.err", "RSS MB", "B/particle", "status");
   nlohmann::json runs = nlohmann::json::array();
@@ -231,10 +240,11 @@ int bench(BenchOptions o, bool particles_given) {
     std::printf("rest neighbours per particle (lattice): %d; stages in the JSON\n",
                 runs[0]["rest_neighbors"].get<int>());
   if (!o.json.empty()) {
-    nlohmann::json out{
-        {"machine",
-         {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}}},
-        {"runs", runs}};
+    nlohmann::json out{{"machine",
+                        {{"cpu", cpu_model()},
+                         {"hardware_threads", std::thread::hardware_concurrency()},
+                         {"instruction_set", instruction_set()}}},
+                       {"runs", runs}};
     std::ofstream f(o.json);
     f << out.dump(2) << "\n";
     f.flush();  // a full disk shows only when the buffer is written
@@ -271,6 +281,9 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--warmup-steps", o->warmup_steps, "Steps before timing (default 10)");
   cmd->add_option("--min-substeps", o->min_substeps, "Substeps per timed repeat (default 60)");
   cmd->add_option("--json", o->json, "Write the results as JSON to FILE");
+  cmd->add_option("--instruction-set", o->instruction_set,
+                  "The copy of the pair kernels to run: x86-64, avx2 or avx512 (default: the "
+                  "fastest this CPU runs; all give the same results)");
   return [o, particles] { return bench(*o, particles->count() > 0); };
 }
 

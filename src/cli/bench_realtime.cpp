@@ -11,6 +11,7 @@
 
 #include "cli/bench_common.hpp"
 #include "cli/commands.hpp"
+#include "ooze/instruction_set.hpp"
 #include "ooze/scene.hpp"
 #include "ooze/stats.hpp"
 #include "ooze/world.hpp"
@@ -161,9 +162,9 @@ int run_realtime_bench(const RealtimeOptions& o) {
     return kExitBadInput;
   }
   std::printf(
-      "ooze bench: realtime, the dam_break tank for %.3g simulated s, %u hardware threads; the "
-      "median of %d runs\n",
-      o.seconds, std::thread::hardware_concurrency(), o.repeat);
+      "ooze bench: realtime, the dam_break tank for %.3g simulated s, %u hardware threads, %s pair "
+      "kernels; the median of %d runs\n",
+      o.seconds, std::thread::hardware_concurrency(), instruction_set().c_str(), o.repeat);
   std::printf("%8s %10s %7s %9s %6s %9s %9s %9s %9s  %s\n", "spacing", "particles", "threads",
               "substeps", "iter.", "realtime", "err.mean", "err.max", "err.final", "status");
   nlohmann::json runs = nlohmann::json::array();
@@ -177,7 +178,11 @@ int run_realtime_bench(const RealtimeOptions& o) {
   const nlohmann::json largest = largest_in_real_time(runs, o.threads);
   if (!o.json.empty()) {
     std::ofstream f(o.json);
-    f << nlohmann::json{{"runs", runs}, {"largest_in_real_time", largest}}.dump(2) << "\n";
+    f << nlohmann::json{{"instruction_set", instruction_set()},
+                        {"runs", runs},
+                        {"largest_in_real_time", largest}}
+             .dump(2)
+      << "\n";
     f.flush();  // a full disk shows only when the buffer is written
     if (!f) {
       std::cerr << cmd << ": --json " << o.json << ": cannot write\n";

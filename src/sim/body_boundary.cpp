@@ -107,4 +107,30 @@ void apply_boundary_reactions(WorldState& s, float dt) {
   }
 }
 
+// What a particle is pushed by besides other particles: the body boundary's
+// table (MODEL.md section 13), kept per particle for the body's reaction, and
+// the walls' mirror images when mirror_walls is on (section 7). A net pull
+// from the body is scaled by the material's attraction factor, as a pair's.
+void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
+                               const float* pressure, const float* pressure_near, float dt2,
+                               float* dx, float* dy) {
+  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
+    const BoundaryTable& t = s.boundary_table;
+    const float dist = s.boundary_distance[i];
+    const size_t mi = s.p.material[i];
+    float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
+                     pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
+    d = d < 0 ? d * s.pair_attraction[mi * s.nmat() + mi] : d;
+    s.boundary_push_x[i] = d * s.boundary_nx[i];
+    s.boundary_push_y[i] = d * s.boundary_ny[i];
+    *dx += s.boundary_push_x[i];
+    *dy += s.boundary_push_y[i];
+  }
+  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
+    const Vec2 wall = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
+    *dx += wall.x;
+    *dy += wall.y;
+  }
+}
+
 }  // namespace ooze::detail

@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pair_kernels.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
+namespace OOZE_ISA {
 
 namespace {
 constexpr size_t kGrain = 4096;
@@ -87,8 +89,7 @@ bool ray_circle(const ObstacleShape& s, Vec2 a, Vec2 b, float* t_hit, Vec2* norm
   return true;
 }
 
-}  // namespace
-
+// Signed distance from p to an obstacle shape (negative inside) and the outward normal.
 float obstacle_distance(const ObstacleShape& s, Vec2 p, Vec2* normal) {
   const Vec2 r = p - s.center;
   if (s.is_circle) {
@@ -111,6 +112,8 @@ float obstacle_distance(const ObstacleShape& s, Vec2 p, Vec2* normal) {
   *normal = q.x > q.y ? s.axis * sx : axis_y * sy;
   return std::max(q.x, q.y);
 }
+
+}  // namespace
 
 void resolve_collisions(WorldState& s, float dt) {
   const WorldSettings& set = s.settings;
@@ -215,4 +218,5 @@ void resolve_collisions(WorldState& s, float dt) {
   });
 }
 
+}  // namespace OOZE_ISA
 }  // namespace ooze::detail

@@ -37,11 +37,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pair_kernels.hpp"
 #include "pair_sweep.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
+namespace OOZE_ISA {
 
 namespace {
 
@@ -50,30 +52,6 @@ using simd::vfloat;
 using simd::vint;
 
 }  // namespace
-
-bool fill_padded_masses(WorldState& s) {
-  const size_t n = s.n();
-  const uint16_t* mat = s.p.material.data();
-  // In parallel: two passes a substep call this, and on two threads a serial
-  // scan of the materials was a measurable share of the substep.
-  constexpr size_t kScanGrain = 32768;
-  std::vector<uint8_t> chunk_mixed(ThreadPool::chunk_count(0, n, kScanGrain), 0);
-  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
-    bool mixed = false;
-    for (size_t i = begin; i < end; ++i)  // no early exit: the compiler vectorises this
-      mixed |= mat[i] != mat[0];
-    chunk_mixed[begin / kScanGrain] = mixed;
-  });
-  if (std::find(chunk_mixed.begin(), chunk_mixed.end(), 1) == chunk_mixed.end())
-    return true;  // the passes' one-material path needs no masses
-  s.pad_mass.resize(n + simd::kLanes);
-  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i)
-      s.pad_mass[i] = s.mc[mat[i]].mass;
-  });
-  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
-  return false;
-}
 
 namespace {
 
@@ -107,32 +85,6 @@ struct PassPressures {
 };
 
 }  // namespace
-
-// What a particle is pushed by besides other particles: the body boundary's
-// table (MODEL.md section 13), kept per particle for the body's reaction, and
-// the walls' mirror images when mirror_walls is on (section 7). A net pull
-// from the body is scaled by the material's attraction factor, as a pair's.
-void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
-                               const float* pressure, const float* pressure_near, float dt2,
-                               float* dx, float* dy) {
-  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
-    const BoundaryTable& t = s.boundary_table;
-    const float dist = s.boundary_distance[i];
-    const size_t mi = s.p.material[i];
-    float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
-                     pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
-    d = d < 0 ? d * s.pair_attraction[mi * s.nmat() + mi] : d;
-    s.boundary_push_x[i] = d * s.boundary_nx[i];
-    s.boundary_push_y[i] = d * s.boundary_ny[i];
-    *dx += s.boundary_push_x[i];
-    *dy += s.boundary_push_y[i];
-  }
-  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
-    const Vec2 wall = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
-    *dx += wall.x;
-    *dy += wall.y;
-  }
-}
 
 void relaxation_displacements(WorldState& s, float dt, int iteration) {
   const size_t n = s.n();
@@ -280,10 +232,11 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
 
 void relax_density(WorldState& s, float dt) {
   for (int iteration = 0; iteration < s.settings.relaxation.iterations; ++iteration) {
-    relaxation_displacements(s, dt, iteration);
+    OOZE_ISA::relaxation_displacements(s, dt, iteration);
     apply_displacements(s);
     apply_boundary_reactions(s, dt);
   }
 }
 
+}  // namespace OOZE_ISA
 }  // namespace ooze::detail

@@ -24,11 +24,13 @@
 #include <cmath>
 #include <cstring>
 
+#include "pair_kernels.hpp"
 #include "pair_sweep.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
+namespace OOZE_ISA {
 
 namespace {
 
@@ -416,4 +418,5 @@ void relax_springs(WorldState& s, float dt) {
   apply_displacements(s);
 }
 
+}  // namespace OOZE_ISA
 }  // namespace ooze::detail

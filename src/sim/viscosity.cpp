@@ -29,11 +29,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pair_kernels.hpp"
 #include "pair_sweep.hpp"
 #include "simd.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
+namespace OOZE_ISA {
 
 namespace {
 constexpr size_t kGrain = 1024;
@@ -224,7 +226,7 @@ void viscosity_impulses(WorldState& s, float dt) {
 }
 
 void apply_viscosity(WorldState& s, float dt) {
-  viscosity_impulses(s, dt);
+  OOZE_ISA::viscosity_impulses(s, dt);
   const size_t n = s.n();
   float* wvx = s.p.vx.data();
   float* wvy = s.p.vy.data();
@@ -236,4 +238,5 @@ void apply_viscosity(WorldState& s, float dt) {
   });
 }
 
+}  // namespace OOZE_ISA
 }  // namespace ooze::detail

@@ -243,7 +243,8 @@ std::vector<bool> materials_present(const WorldState& s);
 // The same as ascending material indices.
 std::vector<int> material_indices_in_use(const WorldState& s);
 
-// The stages, one file each (src/sim/<stage>.cpp).
+// The stages, one file each (src/sim/<stage>.cpp). The pair kernels among them
+// (pair_kernels.hpp) call the copy built for this CPU.
 void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
 void sort_by_cell(WorldState& s);               // world.cpp
 void apply_forces(WorldState& s, float dt);     // forces.cpp
@@ -264,7 +265,7 @@ void relaxation_displacements(WorldState& s, float dt,
                               int iteration = 0);  // density_relaxation.cpp
 // pad_mass = each particle's mass, padded for eight-wide loads; true when every
 // particle is of one material (the pair loops then skip the per-pair lookups).
-bool fill_padded_masses(WorldState& s);                            // density_relaxation.cpp
+bool fill_padded_masses(WorldState& s);                            // padded_masses.cpp
 void relaxation_displacements_reference(WorldState& s, float dt);  // *_reference.cpp
 void build_boundary_table(WorldState& s);                          // body_boundary.cpp
 // The domain walls as mirrors (WorldSettings::mirror_walls): the kernel sums
@@ -277,7 +278,7 @@ Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float*
                      const float* pressure, const float* pressure_near, float dt2);
 // Adds to (dx, dy) the push of the body boundary and then of the wall images
 // on particle i, with the pass's pressures; fills boundary_push_x/y[i] near a
-// body (density_relaxation.cpp).
+// body (body_boundary.cpp).
 void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
                                const float* pressure, const float* pressure_near, float dt2,
                                float* dx, float* dy);
@@ -294,8 +295,5 @@ void resolve_collisions(WorldState& s, float dt);        // collisions.cpp
 void apply_displacements(WorldState& s);  // forces.cpp
 // v = (x - x_prev) / dt; returns false and fills s.failure on NaN or blow-up.
 bool update_velocities(WorldState& s, float dt);  // forces.cpp
-
-// Signed distance from p to an obstacle shape (negative inside) and the outward normal.
-float obstacle_distance(const ObstacleShape& shape, Vec2 p, Vec2* normal);
 
 }  // namespace ooze::detail
