@@ -48,13 +48,17 @@ void build_boundary_table(WorldState& s) {
   }
 }
 
-void find_body_boundaries(WorldState& s) {
+bool find_body_boundaries(WorldState& s) {
   const size_t n = s.n();
   if (s.bodies.empty() || !s.engine) {
     s.boundary_body.clear();  // the relaxation skips the boundary for empty arrays
-    return;
+    s.boundary_push_x.clear();
+    s.boundary_push_y.clear();
+    return false;
   }
   s.boundary_body.assign(n, -1);
+  s.boundary_push_x.resize(n);
+  s.boundary_push_y.resize(n);
   s.boundary_distance.resize(n);
   s.boundary_nx.resize(n);
   s.boundary_ny.resize(n);
@@ -84,6 +88,7 @@ void find_body_boundaries(WorldState& s) {
         s.boundary_ny[i] = sn * nl.x + c * nl.y;
       }
   }
+  return true;
 }
 
 void apply_boundary_reactions(WorldState& s, float dt) {
@@ -105,6 +110,20 @@ void apply_boundary_reactions(WorldState& s, float dt) {
     s.engine->body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
     s.engine->body(k)->ApplyAngularImpulse(angular[k], true);
   }
+}
+
+// What a particle's density counts besides other particles: the body's side
+// of its neighbourhood as the mirror image of the lattice (the table above),
+// and the walls' mirror images when mirror_walls is on (section 7).
+void add_boundary_density(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
+                          float* rho_near) {
+  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
+    const BoundaryTable& t = s.boundary_table;
+    *rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
+    *rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
+  }
+  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i]))
+    add_wall_images(s, i, x, y, rho, rho_near);
 }
 
 // What a particle is pushed by besides other particles: the body boundary's

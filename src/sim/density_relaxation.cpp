@@ -107,12 +107,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.pair_below_y.resize(n);
   s.disp_x.resize(n);
   s.disp_y.resize(n);
-  find_body_boundaries(s);
-  // Without bodies the boundary arrays stay empty (find_body_boundaries).
-  const bool near_bodies = !s.boundary_body.empty();
+  const bool near_bodies = find_body_boundaries(s);
   const bool mirror_walls = s.settings.mirror_walls;
-  s.boundary_push_x.resize(near_bodies ? n : 0);
-  s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
   const RelaxationPolicy& policy = s.settings.relaxation;
@@ -124,9 +120,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   float* below_x = s.pair_below_x.data();
   float* below_y = s.pair_below_y.data();
 
-  std::vector<float> mass(nm);
-  for (size_t m = 0; m < nm; ++m)
-    mass[m] = s.mc[m].mass;
+  const std::vector<float> mass = material_masses(s);
   const float* attraction = s.pair_attraction.data();
   const bool one_material = fill_padded_masses(s);
   const float* pmass = s.pad_mass.data();
@@ -153,14 +147,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float rho_i = pressure[i] + below_x[i], rho_near_i = pressure_near[i] + below_y[i];
-      if (near_bodies &&
-          s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
-        const BoundaryTable& t = s.boundary_table;
-        rho_i += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
-        rho_near_i += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
-      }
-      if (mirror_walls && near_a_wall(s.settings, x[i], y[i]))
-        add_wall_images(s, i, x, y, &rho_i, &rho_near_i);
+      if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho_i, &rho_near_i);
       pass_pressures(i, s.mc[mat[i]], rho_i, rho_near_i, &pressure[i], &pressure_near[i]);
     }
   });

@@ -42,20 +42,14 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
   const uint32_t* id = s.p.id.data();
   s.pressure.resize(n);
   s.pressure_near.resize(n);
-  s.disp_x.resize(n);
-  s.disp_y.resize(n);
-  find_body_boundaries(s);
-  // Without bodies the boundary arrays stay empty (find_body_boundaries).
-  const bool near_bodies = !s.boundary_body.empty();
-  const bool mirror_walls = s.settings.mirror_walls;
-  s.boundary_push_x.resize(near_bodies ? n : 0);
-  s.boundary_push_y.resize(near_bodies ? n : 0);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
+  s.disp_x.resize(n);
+  s.disp_y.resize(n);
+  const bool near_bodies = find_body_boundaries(s);
+  const bool mirror_walls = s.settings.mirror_walls;
 
-  std::vector<float> mass(nm);
-  for (size_t m = 0; m < nm; ++m)
-    mass[m] = s.mc[m].mass;
+  const std::vector<float> mass = material_masses(s);
   const float* attraction = s.pair_attraction.data();
 
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
@@ -70,14 +64,7 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
           rho_near += a * a * a;  // Alg. 2 line 9
         }
       });
-      if (near_bodies &&
-          s.boundary_body[i] >= 0) {  // the body's side, as a mirror image (body_boundary.cpp)
-        const BoundaryTable& t = s.boundary_table;
-        rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
-        rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
-      }
-      if (mirror_walls && near_a_wall(s.settings, x[i], y[i]))
-        add_wall_images(s, i, x, y, &rho, &rho_near);
+      if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho, &rho_near);
       const MaterialConstants& m = s.mc[mat[i]];
       // The first iteration's normalisation (RelaxationPolicy)
       const float scale =

@@ -1,4 +1,5 @@
-// The particles' masses padded for the pair kernels' eight-wide loads.
+// The particles' masses as the pair kernels read them: per material, and per
+// particle padded for eight-wide loads.
 #include <algorithm>
 
 #include "simd.hpp"
@@ -28,6 +29,13 @@ bool fill_padded_masses(WorldState& s) {
   });
   std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
   return false;
+}
+
+std::vector<float> material_masses(const WorldState& s) {
+  std::vector<float> mass(s.nmat());
+  for (size_t m = 0; m < mass.size(); ++m)
+    mass[m] = s.mc[m].mass;
+  return mass;
 }
 
 }  // namespace ooze::detail

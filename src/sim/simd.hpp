@@ -107,52 +107,18 @@ inline bool any(vint mask) {
 #endif
 }
 
-// base[index[k]] in lane k where mask[k] is set, 0 elsewhere; the other lanes'
-// addresses are not read.
-inline vfloat gather(const float* base, vint index, vint mask) {
-#if defined(__AVX2__)
-  __m256i i, m;
-  std::memcpy(&i, &index, sizeof i);
-  std::memcpy(&m, &mask, sizeof m);
-  const __m256 v =
-      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, i, _mm256_castsi256_ps(m), 4);
-  vfloat out;
-  std::memcpy(&out, &v, sizeof out);
-  return out;
-#else
-  vfloat out = splat(0.0f);
-  for (int k = 0; k < kLanes; ++k)
-    if (mask[k]) out[k] = base[index[k]];
-  return out;
-#endif
+// The same 32 bits in each lane, as the other lane type: gathers, scatters and
+// compress-stores move bits, so one of each serves floats and integers.
+inline vint bits_of(vfloat v) {
+  vint b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
 }
-
-inline vint gather(const uint32_t* base, vint index, vint mask) {
-#if defined(__AVX2__)
-  __m256i i, m;
-  std::memcpy(&i, &index, sizeof i);
-  std::memcpy(&m, &mask, sizeof m);
-  const __m256i v = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(),
-                                                reinterpret_cast<const int*>(base), i, m, 4);
-  vint out;
-  std::memcpy(&out, &v, sizeof out);
-  return out;
-#else
-  vint out = splat_int(0);
-  for (int k = 0; k < kLanes; ++k)
-    if (mask[k]) out[k] = static_cast<int32_t>(base[index[k]]);
-  return out;
-#endif
+inline vfloat floats_of(vint b) {
+  vfloat v;
+  std::memcpy(&v, &b, sizeof v);
+  return v;
 }
-
-// Writes the lanes of v whose mask is set to out[0], out[1], ... in lane
-// order (AVX-512 compress-store); returns how many. out needs room for them only.
-inline uint32_t compress_store(float* out, vint mask, vfloat v);
-inline uint32_t compress_store(uint32_t* out, vint mask, vint v);
-// base[index[k]] = value[k] for the lanes whose mask is set; the indices of
-// those lanes must differ.
-inline void scatter(uint32_t* base, vint index, vint mask, vint value);
-inline void scatter(float* base, vint index, vint mask, vfloat value);
 
 // Bit k set where lane k of the mask is set.
 inline uint32_t mask_bits(vint mask) {
@@ -168,61 +134,81 @@ inline uint32_t mask_bits(vint mask) {
 #endif
 }
 
-inline uint32_t compress_store(float* out, vint mask, vfloat v) {
-#if defined(__AVX512VL__)
-  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
-  __m256 m;
-  std::memcpy(&m, &v, sizeof m);
-  _mm256_mask_compressstoreu_ps(out, k, m);
-  return static_cast<uint32_t>(__builtin_popcount(k));
+// The 32-bit word base[index[k]] in lane k where mask[k] is set, 0 elsewhere;
+// the other lanes' addresses are not read.
+inline vint gather_bits(const void* base, vint index, vint mask) {
+#if defined(__AVX2__)
+  __m256i i, m;
+  std::memcpy(&i, &index, sizeof i);
+  std::memcpy(&m, &mask, sizeof m);
+  const __m256i v =
+      _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), static_cast<const int*>(base), i, m, 4);
+  vint out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
 #else
-  uint32_t count = 0;
-  for (int l = 0; l < kLanes; ++l)
-    if (mask[l]) out[count++] = v[l];
-  return count;
+  int32_t lanes[kLanes] = {};
+  for (int k = 0; k < kLanes; ++k)
+    if (mask[k]) std::memcpy(lanes + k, static_cast<const char*>(base) + 4 * index[k], 4);
+  vint out;
+  std::memcpy(&out, lanes, sizeof out);
+  return out;
 #endif
 }
 
-inline uint32_t compress_store(uint32_t* out, vint mask, vint v) {
+// Writes the lanes whose mask is set to the words out[0], out[1], ... in lane
+// order (AVX-512 compress-store); returns how many. out needs room for them only.
+inline uint32_t compress_store_bits(void* out, vint mask, vint bits) {
 #if defined(__AVX512VL__)
   const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
   __m256i m;
-  std::memcpy(&m, &v, sizeof m);
+  std::memcpy(&m, &bits, sizeof m);
   _mm256_mask_compressstoreu_epi32(out, k, m);
   return static_cast<uint32_t>(__builtin_popcount(k));
 #else
+  int32_t lanes[kLanes];
+  std::memcpy(lanes, &bits, sizeof lanes);
   uint32_t count = 0;
   for (int l = 0; l < kLanes; ++l)
-    if (mask[l]) out[count++] = static_cast<uint32_t>(v[l]);
+    if (mask[l]) std::memcpy(static_cast<char*>(out) + 4 * count++, lanes + l, 4);
   return count;
 #endif
 }
 
-inline void scatter(uint32_t* base, vint index, vint mask, vint value) {
+// The word base[index[k]] = bits[k] for the lanes whose mask is set; the
+// indices of those lanes must differ.
+inline void scatter_bits(void* base, vint index, vint mask, vint bits) {
 #if defined(__AVX512VL__)
   const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
   __m256i i, v;
   std::memcpy(&i, &index, sizeof i);
-  std::memcpy(&v, &value, sizeof v);
+  std::memcpy(&v, &bits, sizeof v);
   _mm256_mask_i32scatter_epi32(base, k, i, v, 4);
 #else
+  int32_t lanes[kLanes];
+  std::memcpy(lanes, &bits, sizeof lanes);
   for (int l = 0; l < kLanes; ++l)
-    if (mask[l]) base[index[l]] = static_cast<uint32_t>(value[l]);
+    if (mask[l]) std::memcpy(static_cast<char*>(base) + 4 * index[l], lanes + l, 4);
 #endif
 }
 
+inline vfloat gather(const float* base, vint index, vint mask) {
+  return floats_of(gather_bits(base, index, mask));
+}
+inline vint gather(const uint32_t* base, vint index, vint mask) {
+  return gather_bits(base, index, mask);
+}
+inline uint32_t compress_store(float* out, vint mask, vfloat v) {
+  return compress_store_bits(out, mask, bits_of(v));
+}
+inline uint32_t compress_store(uint32_t* out, vint mask, vint v) {
+  return compress_store_bits(out, mask, v);
+}
 inline void scatter(float* base, vint index, vint mask, vfloat value) {
-#if defined(__AVX512VL__)
-  const __mmask8 k = static_cast<__mmask8>(mask_bits(mask));
-  __m256i i;
-  __m256 v;
-  std::memcpy(&i, &index, sizeof i);
-  std::memcpy(&v, &value, sizeof v);
-  _mm256_mask_i32scatter_ps(base, k, i, v, 4);
-#else
-  for (int l = 0; l < kLanes; ++l)
-    if (mask[l]) base[index[l]] = value[l];
-#endif
+  scatter_bits(base, index, mask, bits_of(value));
+}
+inline void scatter(uint32_t* base, vint index, vint mask, vint value) {
+  scatter_bits(base, index, mask, value);
 }
 
 }  // namespace ooze::detail::simd

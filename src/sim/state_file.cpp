@@ -111,6 +111,25 @@ class Reader {
   size_t at_ = 0;
 };
 
+// A bool as a byte: any other byte value read straight into a bool is undefined.
+template <class A>
+void serialize_flag(A& ar, bool& flag) {
+  uint8_t byte = flag ? 1 : 0;
+  ar.scalar(byte);
+  if constexpr (A::kReading) {
+    if (byte > 1) throw StateFileError("inconsistent state file: flag value");
+    flag = byte != 0;
+  }
+}
+
+// A count, then each element.
+template <class A, class T>
+void serialize_each(A& ar, std::vector<T>& v) {
+  ar.count(v);
+  for (T& element : v)
+    serialize(ar, element);
+}
+
 template <class A, class T>
 void optional_float(A& ar, std::optional<T>& v) {
   uint8_t has = v.has_value();
@@ -186,12 +205,7 @@ void serialize(A& ar, BodyState& b) {
   ar.scalar(d.density);
   ar.scalar(d.friction);
   ar.scalar(d.restitution);
-  uint8_t dynamic = d.dynamic ? 1 : 0;
-  ar.scalar(dynamic);
-  if constexpr (A::kReading) {
-    if (dynamic > 1) throw StateFileError("inconsistent state file: flag value");
-    d.dynamic = dynamic != 0;
-  }
+  serialize_flag(ar, d.dynamic);
   optional_float(ar, d.particle_friction);
   optional_float(ar, d.stickiness);
   ar.scalar(b.position);
@@ -213,47 +227,27 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   ar.scalar(set.time_step);
   ar.scalar(set.substeps);
   ar.scalar(set.relaxation.iterations);
-  uint8_t normalised = set.relaxation.normalised ? 1 : 0;  // a bool's bytes are not all valid
-  ar.scalar(normalised);
-  set.relaxation.normalised = normalised != 0;
+  serialize_flag(ar, set.relaxation.normalised);
   ar.scalar(set.relaxation.tolerance);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);
   ar.scalar(set.wall_stickiness);
-  uint8_t mirror_walls = set.mirror_walls ? 1 : 0;
-  ar.scalar(mirror_walls);
-  set.mirror_walls = mirror_walls != 0;
+  serialize_flag(ar, set.mirror_walls);
   ar.scalar(set.blowup_speed);
-  ar.count(s.materials);
-  for (Material& m : s.materials)
-    serialize(ar, m);
+  serialize_each(ar, s.materials);
   ar.array(s.cohesion);
-  ar.count(s.obstacles);
-  for (Obstacle& o : s.obstacles)
-    serialize(ar, o);
-  ar.count(s.sources);
-  for (Source& src : s.sources)
-    serialize(ar, src);
+  serialize_each(ar, s.obstacles);
+  serialize_each(ar, s.sources);
   ar.array(s.source_state);
-  ar.count(s.drains);
-  for (Drain& d : s.drains)
-    serialize(ar, d);
-  ar.count(s.bodies);
-  for (BodyState& b : s.bodies)
-    serialize(ar, b);
+  serialize_each(ar, s.drains);
+  serialize_each(ar, s.bodies);
   ar.scalar(s.next_id);
   ar.scalar(s.time);
   ar.scalar(s.steps);
   ar.scalar(s.last_substeps);
   ar.scalar(s.rng);
-  // A bool as a byte: any other byte value read straight into a bool is undefined.
-  uint8_t cap_reported = s.cap_reported ? 1 : 0;
-  ar.scalar(cap_reported);
-  if constexpr (A::kReading) {
-    if (cap_reported > 1) throw StateFileError("inconsistent state file: flag value");
-    s.cap_reported = cap_reported != 0;
-  }
+  serialize_flag(ar, s.cap_reported);
   detail::Particles& p = s.p;
   ar.array(p.x);
   ar.array(p.y);

@@ -39,8 +39,6 @@ namespace OOZE_ISA {
 
 namespace {
 constexpr size_t kGrain = 1024;
-// Bound on sum_j (1 - q) in a compressed fluid, as a multiple of its lattice value.
-constexpr float kCompressionBound = 4.0f;
 using simd::vfloat;
 using simd::vint;
 
@@ -70,9 +68,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   const uint16_t* mat = s.p.material.data();
   const float* pair_sigma = s.pair_sigma.data();
   const float* pair_beta = s.pair_beta.data();
-  std::vector<float> mass(nm);
-  for (size_t m = 0; m < nm; ++m)
-    mass[m] = s.mc[m].mass;
+  const std::vector<float> mass = material_masses(s);
 
   s.dvx.resize(n);
   s.dvy.resize(n);
@@ -94,21 +90,14 @@ void viscosity_impulses(WorldState& s, float dt) {
     for (size_t i = begin; i < end; ++i)
       chunk_present[c * nm + mat[i]] = 1;
   });
-  float v2 = 0, sigma_max = 0, beta_max = 0;
+  float v2 = 0;
   std::vector<char> present(nm, 0);
   for (size_t c = 0; c < scan_chunks; ++c) {
     v2 = std::max(v2, chunk_v2[c]);
     for (size_t m = 0; m < nm; ++m)
       present[m] |= chunk_present[c * nm + m];
   }
-  for (size_t m = 0; m < nm; ++m) {
-    if (!present[m]) continue;
-    sigma_max = std::max(sigma_max, s.mc[m].sigma);
-    beta_max = std::max(beta_max, s.mc[m].beta);
-  }
-  const float kernel_sum = kCompressionBound * lattice_sum_linear(s);
-  const bool may_overshoot =
-      dt * (sigma_max + beta_max * 2.0f * std::sqrt(v2)) * kernel_sum >= 1.0f;
+  const bool may_overshoot = viscosity_may_overshoot(s, dt, v2, present);
 
   const bool one_material = fill_padded_masses(s);
   const float* pmass = s.pad_mass.data();

@@ -35,8 +35,6 @@ namespace ooze::detail {
 
 namespace {
 constexpr size_t kGrain = 1024;
-// Bound on sum_j (1 - q) in a compressed fluid, as a multiple of its lattice value.
-constexpr float kCompressionBound = 4.0f;
 }  // namespace
 
 void viscosity_impulses_reference(WorldState& s, float dt) {
@@ -50,9 +48,7 @@ void viscosity_impulses_reference(WorldState& s, float dt) {
   const uint16_t* mat = s.p.material.data();
   const float* pair_sigma = s.pair_sigma.data();
   const float* pair_beta = s.pair_beta.data();
-  std::vector<float> mass(nm);
-  for (size_t m = 0; m < nm; ++m)
-    mass[m] = s.mc[m].mass;
+  const std::vector<float> mass = material_masses(s);
   s.damping.resize(n);
   s.dvx.resize(n);
   s.dvy.resize(n);
@@ -60,20 +56,13 @@ void viscosity_impulses_reference(WorldState& s, float dt) {
 
   // Can any particle's damping reach 1? u <= 2 v_max for every pair.
   // Only the materials present count.
-  float v2 = 0, sigma_max = 0, beta_max = 0;
+  float v2 = 0;
   std::vector<char> present(nm, 0);
   for (size_t i = 0; i < n; ++i) {
     v2 = std::max(v2, vx[i] * vx[i] + vy[i] * vy[i]);
     present[mat[i]] = 1;
   }
-  for (size_t m = 0; m < nm; ++m) {
-    if (!present[m]) continue;
-    sigma_max = std::max(sigma_max, s.mc[m].sigma);
-    beta_max = std::max(beta_max, s.mc[m].beta);
-  }
-  const float kernel_sum = kCompressionBound * lattice_sum_linear(s);
-  const bool may_overshoot =
-      dt * (sigma_max + beta_max * 2.0f * std::sqrt(v2)) * kernel_sum >= 1.0f;
+  const bool may_overshoot = viscosity_may_overshoot(s, dt, v2, present);
 
   // Pass 1: the damping factor F_i of each particle.
   if (may_overshoot) {

@@ -237,6 +237,9 @@ constexpr uint64_t kIdSlack = 65536;
 bool ids_due_for_compaction(const WorldState& s);
 void compact_ids(WorldState& s);
 
+// Each material's particle mass, by material index.
+std::vector<float> material_masses(const WorldState& s);  // padded_masses.cpp
+
 // Which materials are in use, by particles or by sources (a source's material
 // counts before it emits): the one place this is worked out.
 std::vector<bool> materials_present(const WorldState& s);
@@ -249,6 +252,10 @@ void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
 void sort_by_cell(WorldState& s);               // world.cpp
 void apply_forces(WorldState& s, float dt);     // forces.cpp
 void apply_viscosity(WorldState& s, float dt);  // viscosity.cpp
+// Whether some particle's viscous damping may reach 1, for the fastest speed
+// and the materials present (viscosity_bound.cpp).
+bool viscosity_may_overshoot(const WorldState& s, float dt, float max_speed_squared,
+                             const std::vector<char>& present);
 // The velocity changes of apply_viscosity (dvx, dvy), not applied; and the plain
 // scalar version the tests compare them with.
 void viscosity_impulses(WorldState& s, float dt);            // viscosity.cpp
@@ -276,13 +283,19 @@ void add_wall_images(const WorldState& s, size_t i, const float* x, const float*
                      float* rho_near);
 Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
                      const float* pressure, const float* pressure_near, float dt2);
+// Adds to (rho, rho_near) the kernel sums of the body boundary and the wall
+// images for particle i (body_boundary.cpp).
+void add_boundary_density(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
+                          float* rho_near);
 // Adds to (dx, dy) the push of the body boundary and then of the wall images
 // on particle i, with the pass's pressures; fills boundary_push_x/y[i] near a
 // body (body_boundary.cpp).
 void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
                                const float* pressure, const float* pressure_near, float dt2,
                                float* dx, float* dy);
-void find_body_boundaries(WorldState& s);                // body_boundary.cpp
+// Finds each particle's nearest body within h/2 (boundary_body and the rest)
+// and sizes boundary_push; false, with the arrays empty, in a world without bodies.
+bool find_body_boundaries(WorldState& s);                // body_boundary.cpp
 void apply_boundary_reactions(WorldState& s, float dt);  // body_boundary.cpp
 void couple_bodies(WorldState& s, float dt);             // body_coupling.cpp
 void resolve_collisions(WorldState& s, float dt);        // collisions.cpp
