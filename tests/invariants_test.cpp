@@ -90,6 +90,16 @@ TEST(Invariants, OverwrittenPaddingIsFound) {
   EXPECT_TRUE(names(world_invariant_problem(s), "padding of pad_x")) << world_invariant_problem(s);
 }
 
+TEST(Invariants, AScratchArrayStillLentIsFound) {
+  World w = stepped_world();
+  detail::WorldState& s = w.state();
+  {
+    detail::ScratchArena::Lease lease(s.arena, 2, s.n());
+    EXPECT_TRUE(names(world_invariant_problem(s), "still lent")) << world_invariant_problem(s);
+  }
+  EXPECT_EQ(world_invariant_problem(s), "");
+}
+
 TEST(Invariants, ANonFiniteStateIsFoundUnlessTheWorldHasFailed) {
   World w = stepped_world();
   detail::WorldState& s = w.state();

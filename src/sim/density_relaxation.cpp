@@ -103,8 +103,6 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.pressure_near.resize(n + simd::kLanes);
   std::fill(s.pressure.begin() + n, s.pressure.end(), 0.0f);
   std::fill(s.pressure_near.begin() + n, s.pressure_near.end(), 0.0f);
-  s.pair_below_x.resize(n);
-  s.pair_below_y.resize(n);
   s.disp_x.resize(n);
   s.disp_y.resize(n);
   const bool near_bodies = find_body_boundaries(s);
@@ -117,8 +115,6 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.applied_pressure_near.resize(iterative ? n : 0);
   const PassPressures pass_pressures{
       policy, iteration, dt2, inv_h, s.applied_pressure.data(), s.applied_pressure_near.data()};
-  float* below_x = s.pair_below_x.data();
-  float* below_y = s.pair_below_y.data();
 
   const std::vector<float> mass = material_masses(s);
   const float* attraction = s.pair_attraction.data();
@@ -127,37 +123,46 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
   const vfloat zero = simd::splat(0.0f);
 
-  // Pass 1: density and near-density, each pair once. Both particles of a pair
-  // get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are summed
-  // into pressure and pressure_near, which hold the densities until the
-  // pressures replace them below.
-  const PairSums<2> densities{{pressure, pressure_near}, {below_x, below_y}};
-  sweep_pairs_once<2>(s, densities, [&](uint32_t i) {
-    const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
-    return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
-      const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
-      const vfloat r2 = dx * dx + dy * dy;
-      const vint on = valid & (r2 < h2v);
-      const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
-      const vfloat a2 = a * a;
-      to_i[0] = to_j[0] = a2;      // Alg. 2 line 8
-      to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
-    };
-  });
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      float rho_i = pressure[i] + below_x[i], rho_near_i = pressure_near[i] + below_y[i];
-      if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho_i, &rho_near_i);
-      pass_pressures(i, s.mc[mat[i]], rho_i, rho_near_i, &pressure[i], &pressure_near[i]);
-    }
-  });
+  {
+    // Pass 1: density and near-density, each pair once. Both particles of a pair
+    // get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are summed
+    // into pressure and pressure_near, which hold the densities until the
+    // pressures replace them below.
+    ScratchArena::Lease density_below(s.arena, 2, n);  // the sweep's sums from the row below
+    float* rho_below = density_below[0];
+    float* rho_near_below = density_below[1];
+    const PairSums<2> densities{{pressure, pressure_near}, {rho_below, rho_near_below}};
+    sweep_pairs_once<2>(s, densities, [&](uint32_t i) {
+      const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
+      return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
+        const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
+        const vfloat r2 = dx * dx + dy * dy;
+        const vint on = valid & (r2 < h2v);
+        const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
+        const vfloat a2 = a * a;
+        to_i[0] = to_j[0] = a2;      // Alg. 2 line 8
+        to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
+      };
+    });
+    s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        float rho_i = pressure[i] + rho_below[i];
+        float rho_near_i = pressure_near[i] + rho_near_below[i];
+        if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho_i, &rho_near_i);
+        pass_pressures(i, s.mc[mat[i]], rho_i, rho_near_i, &pressure[i], &pressure_near[i]);
+      }
+    });
+  }
 
   // Pass 2: the displacements, each pair once.
   const float coincident = kCoincidentFraction * h;
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
   const vfloat half_dt2v = simd::splat(0.5f * dt2);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
-  const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {below_x, below_y}};
+  ScratchArena::Lease displacement_below(s.arena, 2, n);
+  float* dx_below = displacement_below[0];
+  float* dy_below = displacement_below[1];
+  const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {dx_below, dy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     constexpr bool kOneMaterial = decltype(one_material_flag)::value;
     sweep_pairs_once<2>(s, displacements, [&](uint32_t i) {
@@ -209,7 +214,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   float* disp_y = s.disp_y.data();
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      float dx_sum = disp_x[i] + below_x[i], dy_sum = disp_y[i] + below_y[i];
+      float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
       add_boundary_displacement(s, i, x, y, pressure, pressure_near, dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;

@@ -99,6 +99,10 @@ std::string padding_problem(const WorldState& s) {
   return "";
 }
 
+std::string scratch_problem(const WorldState& s) {
+  return s.arena.idle() ? "" : "a scratch array still lent after its pass";
+}
+
 std::string finite_problem(const WorldState& s) {
   if (s.failed) return "";  // a failed world keeps its NaN or blow-up, reported
   const Particles& p = s.p;
@@ -117,8 +121,8 @@ void invariant_broken(const char* condition, const std::string& what, const char
 }
 
 std::string world_invariant_problem(const WorldState& s) {
-  for (auto check :
-       {array_problem, id_problem, spring_problem, grid_problem, padding_problem, finite_problem}) {
+  for (auto check : {array_problem, id_problem, spring_problem, grid_problem, padding_problem,
+                     scratch_problem, finite_problem}) {
     std::string problem = check(s);
     if (!problem.empty()) return problem;
   }

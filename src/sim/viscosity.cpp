@@ -122,17 +122,14 @@ void viscosity_impulses(WorldState& s, float dt) {
     }
   };
 
-  s.pair_below_x.resize(n);
-  s.pair_below_y.resize(n);
-  float* below_x = s.pair_below_x.data();
-  float* below_y = s.pair_below_y.data();
-
   // Pass 1: the damping factor F_i of each particle, each pair once: the two
   // particles of a pair get dt (1 - q)(sigma + beta u) times the other's mass share.
   if (may_overshoot) {
     s.damping.assign(n + simd::kLanes, 0.0f);  // padded: pass 2 loads it eight at a time
     damping = s.damping.data();
-    const PairSums<1> factors{{damping}, {below_x}};
+    ScratchArena::Lease damping_below(s.arena, 1, n);  // the sweep's sums from the row below
+    float* factor_below = damping_below[0];
+    const PairSums<1> factors{{damping}, {factor_below}};
     with_flag(one_material, [&](auto one_material_flag) {
       sweep_pairs_once<1>(s, factors, [&](uint32_t i) {
         const size_t mi = mat[i];
@@ -155,13 +152,16 @@ void viscosity_impulses(WorldState& s, float dt) {
     });
     s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i)
-        damping[i] = 1.0f / std::max(1.0f, damping[i] + below_x[i]);  // now 1 / max(1, F_i)
+        damping[i] = 1.0f / std::max(1.0f, damping[i] + factor_below[i]);  // now 1 / max(1, F_i)
     });
   }
 
   // Pass 2: the (scaled) impulses, each pair once: -I m_j / (m_i + m_j) to i and
   // +I m_i / (m_i + m_j) to j along the unit vector from i to j.
-  const PairSums<2> impulses{{s.dvx.data(), s.dvy.data()}, {below_x, below_y}};
+  ScratchArena::Lease impulse_below(s.arena, 2, n);
+  float* dvx_below = impulse_below[0];
+  float* dvy_below = impulse_below[1];
+  const PairSums<2> impulses{{s.dvx.data(), s.dvy.data()}, {dvx_below, dvy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     with_flag(may_overshoot, [&](auto may_overshoot_flag) {
       constexpr bool kOneMaterial = decltype(one_material_flag)::value;
@@ -208,8 +208,8 @@ void viscosity_impulses(WorldState& s, float dt) {
   });
   s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      s.dvx[i] += below_x[i];
-      s.dvy[i] += below_y[i];
+      s.dvx[i] += dvx_below[i];
+      s.dvy[i] += dvy_below[i];
     }
   });
 }

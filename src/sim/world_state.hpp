@@ -90,17 +90,25 @@ struct SourceState {
   int64_t emitted = 0;
 };
 
-struct WorldState {
-  // Definition (saved).
+// What a world is made of, by lifetime. A pass reads the definition and the
+// derived constants, changes the dynamic state, and keeps its working arrays
+// in its own scratch (PassScratch) or borrows them for its duration
+// (ScratchArena).
+
+// The definition: what the scene set up; saved, changed only by the user.
+struct WorldDefinition {
   WorldSettings settings;
   std::vector<Material> materials;
   std::vector<float> cohesion;  // materials x materials, symmetric, as configured (default 1)
   std::vector<Obstacle> obstacles;
   std::vector<Source> sources;
-  std::vector<SourceState> source_state;
   std::vector<Drain> drains;
+};
 
-  // Dynamic state (saved).
+// The dynamic state: what the step advances; saved, so that a loaded world
+// continues bit for bit.
+struct DynamicState {
+  std::vector<SourceState> source_state;
   std::vector<BodyState> bodies;
   Particles p;
   Springs springs;
@@ -112,8 +120,11 @@ struct WorldState {
   bool cap_reported = false;
   bool failed = false;
   Failure failure;
+};
 
-  // Transient inputs and outputs (not saved).
+// How this world is being run, and what the user does to it between steps:
+// not saved.
+struct RunContext {
   std::unique_ptr<BodyEngine> engine;  // Box2D, rebuilt from `bodies` every step
   UserForce user_force;
   BodyGrab body_grab;
@@ -122,8 +133,10 @@ struct WorldState {
   std::unique_ptr<ThreadPool> pool;
   std::vector<double> stage_ms;  // per entry of the stage table (substep.hpp)
   int64_t timed_substeps = 0;
+};
 
-  // Derived from the definition by rebuild_derived().
+// Constants derived from the definition by rebuild_derived().
+struct DerivedConstants {
   std::vector<MaterialConstants> mc;
   std::vector<float> pair_sigma, pair_beta;  // materials x materials
   // Attraction factor of a pair: cohesion(a, b) * min(tension_a, tension_b).
@@ -131,25 +144,64 @@ struct WorldState {
   std::vector<ObstacleShape> shapes;
   std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
   BoundaryTable boundary_table;
-  // Per particle: the nearest body within h/2 (-1: none), the distance to its
-  // surface, the outward normal there, and the mirror displacement given.
-  std::vector<int> boundary_body;
-  std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
   float rest_density = 1, rest_near_density = 1;
   int rest_neighbours = 0;
   float collision_radius = 0;
   bool any_springs = false, any_viscosity = false;
+};
 
-  // Scratch, reused every substep.
+// Arrays lent to a pass for as long as it runs, on the thread that runs the
+// substep, last borrowed first returned (as Box2D's stack allocator): a pass
+// names what it borrows, and no array carries one pass's meaning into the next.
+// The arrays keep their capacity, so a substep allocates nothing once warm;
+// their contents are whatever the last borrower left.
+class ScratchArena {
+ public:
+  // No array lent: true between passes.
+  bool idle() const { return top_ == 0; }
+
+  class Lease {
+   public:
+    Lease(ScratchArena& arena, size_t count, size_t n)
+        : arena_(arena), first_(arena.top_), count_(count) {
+      if (arena.arrays_.size() < first_ + count) arena.arrays_.resize(first_ + count);
+      for (size_t k = 0; k < count; ++k)
+        arena.arrays_[first_ + k].resize(n);
+      arena.top_ += count;
+    }
+    ~Lease() { arena_.top_ -= count_; }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    float* operator[](size_t k) const { return arena_.arrays_[first_ + k].data(); }
+
+   private:
+    ScratchArena& arena_;
+    size_t first_, count_;
+  };
+
+ private:
+  std::vector<std::vector<float>> arrays_;
+  size_t top_ = 0;
+};
+
+// The passes' own working arrays, rebuilt every substep.
+struct PassScratch {
+  // The grid stage (sort_by_cell): cells, the sort's order and its second buffer.
   NeighbourGrid grid;
   std::vector<uint32_t> order;
   std::vector<uint32_t> index_of_id;  // stable id -> current index, kNoIndex if gone
   Particles scratch;
-  std::vector<float> pressure, pressure_near, dvx, dvy, damping;
-  // The pressures the relaxation's iterations have applied so far in this substep.
+  // The body boundary (find_body_boundaries): per particle, the nearest body
+  // within h/2 (-1: none), the distance to its surface, the outward normal
+  // there, and the mirror displacement given.
+  std::vector<int> boundary_body;
+  std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
+  // The relaxation: densities, then pressures, and the pressures its
+  // iterations have applied so far in this substep.
+  std::vector<float> pressure, pressure_near;
   std::vector<float> applied_pressure, applied_pressure_near;
-  // The pair sweeps' sums from the row below (pair_sweep.hpp), for any pass.
-  std::vector<float> pair_below_x, pair_below_y;
+  // Viscosity: the velocity changes and each particle's damping.
+  std::vector<float> dvx, dvy, damping;
   // The spring displacements' sums (springs.cpp), 3n each: the terms from the
   // row of cells above a particle, its own row and the row below.
   std::vector<float> spring_acc_x, spring_acc_y;
@@ -158,8 +210,12 @@ struct WorldState {
   std::vector<float> disp_x, disp_y, corr_x, corr_y;
   // Copies with simd::kLanes of padding, for the vectorised neighbour loops.
   std::vector<float> pad_x, pad_y, pad_vx, pad_vy, pad_mass;
+  // Sources and drains: which particles stay.
   std::vector<uint8_t> keep;
+  ScratchArena arena;
+};
 
+struct WorldState : WorldDefinition, DynamicState, RunContext, DerivedConstants, PassScratch {
   size_t n() const { return p.size(); }
   size_t nmat() const { return materials.size(); }
   float pair_cohesion(int a, int b) const { return cohesion[a * nmat() + b]; }
