@@ -49,9 +49,13 @@ if(OOZE_FUZZ)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Not the cached result of the check itself: that stays set when a build
+# directory is reconfigured with OOZE_NATIVE off.
+set(OOZE_MARCH_NATIVE OFF)
 if(OOZE_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native OOZE_HAS_MARCH_NATIVE)
+  set(OOZE_MARCH_NATIVE ${OOZE_HAS_MARCH_NATIVE})
 endif()
 
 # The simulation library: standard library only (and Box2D, for bodies).
@@ -63,7 +67,7 @@ target_include_directories(ooze_sim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ooze_sim PUBLIC Threads::Threads PRIVATE box2d::box2d)
 target_compile_options(ooze_sim PRIVATE ${OOZE_WARNINGS})
-if(OOZE_HAS_MARCH_NATIVE)
+if(OOZE_MARCH_NATIVE)
   target_compile_options(ooze_sim PRIVATE -march=native)
 endif()
 
@@ -76,10 +80,10 @@ endif()
 # the linker for code that runs on a lesser one.
 set(OOZE_PAIR_KERNEL_SOURCES src/sim/collisions.cpp src/sim/density_relaxation.cpp
     src/sim/springs.cpp src/sim/viscosity.cpp src/sim/pair_kernel_table.cpp)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT OOZE_HAS_MARCH_NATIVE)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT OOZE_MARCH_NATIVE)
   set(OOZE_DISPATCH ON)
   set(OOZE_BASE_INSTRUCTION_SET "x86-64")
-elseif(OOZE_HAS_MARCH_NATIVE)
+elseif(OOZE_MARCH_NATIVE)
   set(OOZE_BASE_INSTRUCTION_SET "native")
 else()
   set(OOZE_BASE_INSTRUCTION_SET "portable")

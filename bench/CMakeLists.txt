@@ -13,7 +13,7 @@ target_include_directories(ooze_passes_benchmark PRIVATE
 # only privately.
 target_link_libraries(ooze_passes_benchmark PRIVATE ooze_sim box2d::box2d benchmark::benchmark)
 target_compile_options(ooze_passes_benchmark PRIVATE ${OOZE_WARNINGS})
-if(OOZE_HAS_MARCH_NATIVE)
+if(OOZE_MARCH_NATIVE)
   # The inline helpers of world_state.hpp compile into this binary: same flags as the library.
   target_compile_options(ooze_passes_benchmark PRIVATE -march=native)
 endif()

@@ -148,6 +148,46 @@ TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
   }
 }
 
+// Root-mean-square speed of the particles, weighted by mass, in m/s.
+double rms_speed(const World& w) {
+  double energy = 0, mass = 0;
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    const double m = w.particle_mass(w.material_index()[i]);
+    energy += m * (w.vx()[i] * w.vx()[i] + w.vy()[i] * w.vy()[i]);
+    mass += m;
+  }
+  return std::sqrt(energy / mass);
+}
+
+// A pool with a box held in it, 0.2 m of its 0.2 m side below the water
+// line, settles as the pool without it does. The body boundary made whole
+// only the first row of neighbours the body cuts off; the rows behind it,
+// which at 4.4 spacings still reach into the body, pulled the fluid in and
+// the pool boiled beside the box at 0.05 m/s rms (0.004 without the box).
+// At rest is slower than a particle spacing (0.02 m) per second.
+TEST(Bodies, APoolWithABodyHeldInItStaysAtRest) {
+  for (const float ratio : {3.0f, 4.4f}) {
+    SCOPED_TRACE(ratio);
+    WorldConfig c = make_config(2.4f, 1.0f);
+    c.settings.h = ratio * c.settings.spacing;
+    add_rectangle(c, material_index("water"), 0.0f, 0.0f, 2.4f, 0.5f);
+    BodyDef held = box("held", {1.2f, 0.4f}, {0.1f, 0.1f}, 500);
+    held.dynamic = false;
+    c.bodies.push_back(held);
+    c.threads = 2;
+    World w(c);
+    run_seconds(w, 6.0);
+    double rms = 0;
+    constexpr int kSamples = 8;
+    for (int k = 0; k < kSamples; ++k) {
+      run_seconds(w, 0.25);
+      rms += rms_speed(w) / kSamples;
+    }
+    ASSERT_FALSE(w.failed()) << w.failure().reason;
+    EXPECT_LT(rms, 0.02) << "rms speed from 6 to 8 s, m/s";
+  }
+}
+
 TEST(Bodies, ALightBodyReleasedUnderWaterRises) {
   WorldConfig c = make_config(1.0f, 1.0f);
   add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.6f);

@@ -1,17 +1,23 @@
 // Boundary handling next to rigid bodies: the fluid sees the body's side of
-// its neighbourhood as a mirror image of itself (docs/MODEL.md section 13).
+// its neighbourhood as its own rest lattice continued into the body
+// (docs/MODEL.md section 13).
 //
 // Without it, a particle next to a body has no neighbours inside the body, so
 // its density is low and double density relaxation pulls it towards the body;
 // the body then extracts it, and that momentum lifts floating bodies far above
 // their Archimedes depth (submerged 0.16 instead of 0.3 for density 300). With
 // it, a particle at distance d from a body's surface adds the kernel sums of
-// the lattice mirrored in the surface (rows at 2d, 2d + s, ... beyond it) to
-// its density and near-density, and gets the mirrored pressure displacement
+// the lattice rows that lie beyond the surface when the fluid's rows sit at
+// s/2, 3s/2, ... from it (rows at d + s/2, d + 3s/2, ... from the particle) to
+// its density and near-density, and gets the pressure displacement
 // dt^2 (P_i B1(d) + P_near_i B2(d)) n, where B_k sums (1 - q)^k times the
-// normal component over the mirror lattice (each mirror pair counts half, as a
-// fluid pair would). The reaction to that displacement goes to the body: so the
-// body feels the fluid's pressure, and buoyancy follows from it.
+// normal component over those rows (each pair counts half, as a fluid pair
+// would). Every particle within h - s/2 of the surface has such rows within
+// h, so every row the body cuts off is made whole, not only the first (a
+// mirror of the lattice in the surface is the continuation for the first row
+// only, and a pool with a body in it boiled beside the body's sides; MODEL.md
+// section 4, item 10). The reaction to that displacement goes to the body: so
+// the body feels the fluid's pressure, and buoyancy follows from it.
 #include <algorithm>
 #include <cmath>
 
@@ -30,7 +36,7 @@ void build_boundary_table(WorldState& s) {
     const double d = k * t.step;
     double a2 = 0, a3 = 0, b1 = 0, b2 = 0;
     for (int j = 0; j <= reach; ++j) {
-      const double y = 2 * d + j * sp;  // mirror rows beyond the surface
+      const double y = d + (j + 0.5) * sp;  // the lattice rows beyond the surface
       for (int i = -reach; i <= reach; ++i) {
         const double x = i * sp, r = std::sqrt(x * x + y * y);
         if (r >= h || r <= 0) continue;
@@ -63,6 +69,7 @@ bool find_body_boundaries(WorldState& s) {
   s.boundary_nx.resize(n);
   s.boundary_ny.resize(n);
   const float h = s.settings.h, r_c = s.collision_radius;
+  const float boundary_reach = h - 0.5f * s.settings.spacing;
   const int nx = s.grid.nx();
   for (size_t k = 0; k < s.bodies.size(); ++k) {
     const b2Body* body = s.engine->body(k);
@@ -80,7 +87,7 @@ bool find_body_boundaries(WorldState& s) {
         Vec2 nl;
         // Distance to the body's own surface (the shape is grown by r_c).
         const float d = std::max(0.0f, shape.distance(local, &nl) + r_c);
-        if (d >= 0.5f * h) continue;  // no mirror row within h
+        if (d >= boundary_reach) continue;  // no lattice row beyond the surface within h
         if (s.boundary_body[i] >= 0 && s.boundary_distance[i] <= d) continue;
         s.boundary_body[i] = static_cast<int>(k);
         s.boundary_distance[i] = d;

@@ -192,7 +192,7 @@ struct PassScratch {
   std::vector<uint32_t> index_of_id;  // stable id -> current index, kNoIndex if gone
   Particles scratch;
   // The body boundary (find_body_boundaries): per particle, the nearest body
-  // within h/2 (-1: none), the distance to its surface, the outward normal
+  // within h - s/2 (-1: none), the distance to its surface, the outward normal
   // there, and the mirror displacement given.
   std::vector<int> boundary_body;
   std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
@@ -349,7 +349,7 @@ void add_boundary_density(const WorldState& s, size_t i, const float* x, const f
 void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
                                const float* pressure, const float* pressure_near, float dt2,
                                float* dx, float* dy);
-// Finds each particle's nearest body within h/2 (boundary_body and the rest)
+// Finds each particle's nearest body within h - s/2 (boundary_body and the rest)
 // and sizes boundary_push; false, with the arrays empty, in a world without bodies.
 bool find_body_boundaries(WorldState& s);                // body_boundary.cpp
 void apply_boundary_reactions(WorldState& s, float dt);  // body_boundary.cpp
