@@ -44,13 +44,14 @@ void expect_relaxation_matches_the_reference(World& w) {
   detail::WorldState& s = w.state();
   const float dt = substep_dt(w);
   detail::relaxation_displacements_reference(s, dt);
-  const std::vector<float> ref_x = s.disp_x, ref_y = s.disp_y, ref_p = s.pressure;
+  const std::vector<float> ref_x = s.corrections.disp_x, ref_y = s.corrections.disp_y,
+                           ref_p = s.pressure;
   detail::relaxation_displacements(s, dt);
   const size_t n = s.n();
   ASSERT_GT(n, 100u);
   EXPECT_LT(relative_difference(s.pressure, ref_p, n), 1e-5);
-  EXPECT_LT(relative_difference(s.disp_x, ref_x, n), 1e-4);
-  EXPECT_LT(relative_difference(s.disp_y, ref_y, n), 1e-4);
+  EXPECT_LT(relative_difference(s.corrections.disp_x, ref_x, n), 1e-4);
+  EXPECT_LT(relative_difference(s.corrections.disp_y, ref_y, n), 1e-4);
 }
 
 TEST_P(ReferencePasses, RelaxationMatchesTheScalarReference) {
@@ -108,7 +109,7 @@ void expect_springs_match_the_reference(const WorldConfig& config, int steps,
   const float dt = substep_dt(vectorised);
   for (World* w : {&vectorised, &reference}) {
     detail::sort_by_cell(w->state());
-    detail::predict_positions(w->state(), dt);
+    detail::predict_positions(w->state().p, w->state().corrections, w->state().threads_pool(), dt);
   }
   detail::relax_springs(vectorised.state(), dt);
   detail::relax_springs_reference(reference.state(), dt);
@@ -124,8 +125,12 @@ void expect_springs_match_the_reference(const WorldConfig& config, int steps,
   const detail::Particles& pr = reference.state().p;
   EXPECT_LT(relative_difference(pv.x, pr.x, n), 1e-6);
   EXPECT_LT(relative_difference(pv.y, pr.y, n), 1e-6);
-  EXPECT_LT(relative_difference(vectorised.state().disp_x, reference.state().disp_x, n), 1e-4);
-  EXPECT_LT(relative_difference(vectorised.state().disp_y, reference.state().disp_y, n), 1e-4);
+  EXPECT_LT(relative_difference(vectorised.state().corrections.disp_x,
+                                reference.state().corrections.disp_x, n),
+            1e-4);
+  EXPECT_LT(relative_difference(vectorised.state().corrections.disp_y,
+                                reference.state().corrections.disp_y, n),
+            1e-4);
 }
 
 // Elastic (jelly) and plastic (clay) springs in the built-in scenes.

@@ -164,8 +164,8 @@ void couple_bodies(WorldState& s, float dt) {
       const uint32_t i = candidates[c];
       p.x[i] += ct.dx.x;
       p.y[i] += ct.dx.y;
-      s.corr_x[i] += ct.dx.x;
-      s.corr_y[i] += ct.dx.y;
+      s.corrections.corr_x[i] += ct.dx.x;
+      s.corrections.corr_y[i] += ct.dx.y;
       const float mass = s.mc[p.material[i]].mass;
       const b2Vec2 j(-mass * ct.dx.x * inv_dt, -mass * ct.dx.y * inv_dt);
       impulse += j;

@@ -183,8 +183,8 @@ void resolve_collisions(WorldState& s, float dt) {
       apply_stickiness(x, {0, 1}, x.y - lo_y, k_stick, m.stick_distance, dt);
       apply_stickiness(x, {0, -1}, hi_y - x.y, k_stick, m.stick_distance, dt);
     }
-    s.corr_x[i] += x.x - p.x[i];
-    s.corr_y[i] += x.y - p.y[i];
+    s.corrections.corr_x[i] += x.x - p.x[i];
+    s.corrections.corr_y[i] += x.y - p.y[i];
     p.x[i] = x.x;
     p.y[i] = x.y;
   };

@@ -103,8 +103,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   s.pressure_near.resize(n + simd::kLanes);
   std::fill(s.pressure.begin() + n, s.pressure.end(), 0.0f);
   std::fill(s.pressure_near.begin() + n, s.pressure_near.end(), 0.0f);
-  s.disp_x.resize(n);
-  s.disp_y.resize(n);
+  s.corrections.disp_x.resize(n);
+  s.corrections.disp_y.resize(n);
   const bool near_bodies = find_body_boundaries(s);
   const bool mirror_walls = s.settings.mirror_walls;
   float* pressure = s.pressure.data();
@@ -162,7 +162,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   ScratchArena::Lease displacement_below(s.arena, 2, n);
   float* dx_below = displacement_below[0];
   float* dy_below = displacement_below[1];
-  const PairSums<2> displacements{{s.disp_x.data(), s.disp_y.data()}, {dx_below, dy_below}};
+  const PairSums<2> displacements{{s.corrections.disp_x.data(), s.corrections.disp_y.data()},
+                                  {dx_below, dy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     constexpr bool kOneMaterial = decltype(one_material_flag)::value;
     sweep_pairs_once<2>(s, displacements, [&](uint32_t i) {
@@ -210,8 +211,8 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
       };
     });
   });
-  float* disp_x = s.disp_x.data();
-  float* disp_y = s.disp_y.data();
+  float* disp_x = s.corrections.disp_x.data();
+  float* disp_y = s.corrections.disp_y.data();
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
@@ -225,7 +226,7 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
 void relax_density(WorldState& s, float dt) {
   for (int iteration = 0; iteration < s.settings.relaxation.iterations; ++iteration) {
     OOZE_ISA::relaxation_displacements(s, dt, iteration);
-    apply_displacements(s);
+    apply_displacements(s.p, s.corrections, s.threads_pool());
     apply_boundary_reactions(s, dt);
   }
 }

@@ -44,8 +44,8 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
   s.pressure_near.resize(n);
   float* pressure = s.pressure.data();
   float* pressure_near = s.pressure_near.data();
-  s.disp_x.resize(n);
-  s.disp_y.resize(n);
+  s.corrections.disp_x.resize(n);
+  s.corrections.disp_y.resize(n);
   const bool near_bodies = find_body_boundaries(s);
   const bool mirror_walls = s.settings.mirror_walls;
 
@@ -76,8 +76,8 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
     }
   });
 
-  float* disp_x = s.disp_x.data();
-  float* disp_y = s.disp_y.data();
+  float* disp_x = s.corrections.disp_x.data();
+  float* disp_y = s.corrections.disp_y.data();
   const float coincident = kCoincidentFraction * h;
   s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {

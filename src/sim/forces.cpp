@@ -10,18 +10,16 @@ namespace {
 constexpr size_t kGrain = 4096;
 }
 
-void apply_forces(WorldState& s, float dt) {
-  const Vec2 g = s.settings.gravity;
-  const UserForce force = s.user_force;
-  float* vx = s.p.vx.data();
-  float* vy = s.p.vy.data();
-  const float* x = s.p.x.data();
-  const float* y = s.p.y.data();
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+void apply_forces(Particles& p, Vec2 gravity, const UserForce& force, ThreadPool& pool, float dt) {
+  float* vx = p.vx.data();
+  float* vy = p.vy.data();
+  const float* x = p.x.data();
+  const float* y = p.y.data();
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       // v_i += dt g
-      vx[i] += dt * g.x;
-      vy[i] += dt * g.y;
+      vx[i] += dt * gravity.x;
+      vy[i] += dt * gravity.y;
     }
     if (!force.active || force.radius <= 0) return;
     // A radial push or pull, falling linearly to zero at the radius.
@@ -36,14 +34,13 @@ void apply_forces(WorldState& s, float dt) {
   });
 }
 
-void predict_positions(WorldState& s, float dt) {
-  Particles& p = s.p;
-  s.corr_x.resize(s.n());
-  s.corr_y.resize(s.n());
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+void predict_positions(Particles& p, PositionCorrections& corrections, ThreadPool& pool, float dt) {
+  corrections.corr_x.resize(p.size());
+  corrections.corr_y.resize(p.size());
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      s.corr_x[i] = 0.0f;  // cleared here, in parallel, rather than by a serial assign
-      s.corr_y[i] = 0.0f;
+      corrections.corr_x[i] = 0.0f;  // cleared here, in parallel, rather than by a serial assign
+      corrections.corr_y[i] = 0.0f;
       // x_prev = x; x += dt v
       p.px[i] = p.x[i];
       p.py[i] = p.y[i];
@@ -53,26 +50,51 @@ void predict_positions(WorldState& s, float dt) {
   });
 }
 
-void apply_displacements(WorldState& s) {
-  Particles& p = s.p;
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+void apply_displacements(Particles& p, PositionCorrections& corrections, ThreadPool& pool) {
+  PositionCorrections& c = corrections;
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      p.x[i] += s.disp_x[i];
-      p.y[i] += s.disp_y[i];
-      s.corr_x[i] += s.disp_x[i];
-      s.corr_y[i] += s.disp_y[i];
+      p.x[i] += c.disp_x[i];
+      p.y[i] += c.disp_y[i];
+      c.corr_x[i] += c.disp_x[i];
+      c.corr_y[i] += c.disp_y[i];
     }
   });
 }
 
-bool update_velocities(WorldState& s, float dt) {
-  Particles& p = s.p;
+namespace {
+
+// The ids of the first eight bad particles, and why they are bad.
+void describe_failure(const Particles& p, float blowup_speed, Failure* failure) {
+  const float limit2 = blowup_speed * blowup_speed;
+  failure->particle_ids.clear();
+  bool any_nan = false;
+  for (size_t i = 0; i < p.size() && failure->particle_ids.size() < 8; ++i) {
+    const float v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    const bool nan = !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) ||
+                     !std::isfinite(p.vy[i]);
+    if (nan || !(v2 <= limit2)) {
+      failure->particle_ids.push_back(p.id[i]);
+      any_nan = any_nan || nan;
+    }
+  }
+  failure->reason = any_nan ? "NaN or infinite particle state"
+                            : "blow-up: particle speed above blowup_speed " +
+                                  std::to_string(blowup_speed) + " m/s";
+}
+
+}  // namespace
+
+bool update_velocities(Particles& p, const PositionCorrections& corrections, float blowup_speed,
+                       ThreadPool& pool, Failure* failure, float dt) {
   const float inv_dt = 1.0f / dt;
-  const float limit2 = s.settings.blowup_speed * s.settings.blowup_speed;
+  const float limit2 = blowup_speed * blowup_speed;
+  const float* corr_x = corrections.corr_x.data();
+  const float* corr_y = corrections.corr_y.data();
   // Each chunk records its first bad particle; chunks are combined in order.
-  const size_t chunks = ThreadPool::chunk_count(0, s.n(), kGrain);
+  const size_t chunks = ThreadPool::chunk_count(0, p.size(), kGrain);
   std::vector<uint32_t> first_bad(chunks, kNoIndex);
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
     uint32_t bad = kNoIndex;
     for (size_t i = begin; i < end; ++i) {
       // v = (x - x_prev) / dt, computed as v + corrections / dt (apply_displacements)
@@ -85,8 +107,8 @@ bool update_velocities(WorldState& s, float dt) {
         if (bad == kNoIndex) bad = static_cast<uint32_t>(i);
         continue;
       }
-      const float vx = p.vx[i] + s.corr_x[i] * inv_dt;
-      const float vy = p.vy[i] + s.corr_y[i] * inv_dt;
+      const float vx = p.vx[i] + corr_x[i] * inv_dt;
+      const float vy = p.vy[i] + corr_y[i] * inv_dt;
       p.vx[i] = vx;
       p.vy[i] = vy;
       const float v2 = vx * vx + vy * vy;
@@ -94,25 +116,12 @@ bool update_velocities(WorldState& s, float dt) {
     }
     first_bad[begin / kGrain] = bad;
   });
-  bool healthy = true;
   for (uint32_t bad : first_bad)
-    healthy = healthy && bad == kNoIndex;
-  if (healthy) return true;
-  s.failure.particle_ids.clear();
-  bool any_nan = false;
-  for (size_t i = 0; i < s.n() && s.failure.particle_ids.size() < 8; ++i) {
-    const float v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
-    const bool nan = !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) ||
-                     !std::isfinite(p.vy[i]);
-    if (nan || !(v2 <= limit2)) {
-      s.failure.particle_ids.push_back(p.id[i]);
-      any_nan = any_nan || nan;
+    if (bad != kNoIndex) {
+      describe_failure(p, blowup_speed, failure);
+      return false;
     }
-  }
-  s.failure.reason = any_nan ? "NaN or infinite particle state"
-                             : "blow-up: particle speed above blowup_speed " +
-                                   std::to_string(s.settings.blowup_speed) + " m/s";
-  return false;
+  return true;
 }
 
 }  // namespace ooze::detail

@@ -352,14 +352,14 @@ void combine_displacements(SpringPass& pass, size_t n) {
   WorldState& s = pass.s;
   s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      s.disp_x[i] = pass.acc_x[1][i] + (pass.acc_x[0][i] + pass.acc_x[2][i]);
-      s.disp_y[i] = pass.acc_y[1][i] + (pass.acc_y[0][i] + pass.acc_y[2][i]);
+      s.corrections.disp_x[i] = pass.acc_x[1][i] + (pass.acc_x[0][i] + pass.acc_x[2][i]);
+      s.corrections.disp_y[i] = pass.acc_y[1][i] + (pass.acc_y[0][i] + pass.acc_y[2][i]);
     }
   });
   for (const std::vector<FarTerm>& terms : pass.far)
     for (const FarTerm& term : terms) {
-      s.disp_x[term.j] += term.x;
-      s.disp_y[term.j] += term.y;
+      s.corrections.disp_x[term.j] += term.x;
+      s.corrections.disp_y[term.j] += term.y;
     }
 }
 
@@ -367,8 +367,8 @@ SpringPass start_pass(WorldState& s, float dt, size_t chunks) {
   const size_t n = s.n();
   padded_copies(s.threads_pool(),
                 {{&s.p.x, &s.pad_x, kPaddingPosition}, {&s.p.y, &s.pad_y, kPaddingPosition}});
-  s.disp_x.resize(n);
-  s.disp_y.resize(n);
+  s.corrections.disp_x.resize(n);
+  s.corrections.disp_y.resize(n);
   s.spring_acc_x.resize(3 * n);
   s.spring_acc_y.resize(3 * n);
   const float h = s.settings.h;
@@ -415,7 +415,7 @@ void relax_springs(WorldState& s, float dt) {
     std::fill(s.p.newborn.begin() + begin, s.p.newborn.begin() + end, 0);
   });
   combine_displacements(pass, n);
-  apply_displacements(s);
+  apply_displacements(s.p, s.corrections, s.threads_pool());
 }
 
 }  // namespace OOZE_ISA

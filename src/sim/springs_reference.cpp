@@ -45,8 +45,8 @@ void relax_springs_reference(WorldState& s, float dt) {
   const size_t ids = s.springs.ids();
   std::vector<std::vector<uint32_t>> partners(ids);
   std::vector<std::vector<float>> rests(ids);
-  s.disp_x.assign(n, 0.0f);
-  s.disp_y.assign(n, 0.0f);
+  s.corrections.disp_x.assign(n, 0.0f);
+  s.corrections.disp_y.assign(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
     const uint32_t a = p.id[i];
     const MaterialConstants& m = s.mc[p.material[i]];
@@ -64,10 +64,10 @@ void relax_springs_reference(WorldState& s, float dt) {
       Vec2 u{dx / std::max(r, coincident), dy / std::max(r, coincident)};
       if (r <= coincident) u = coincident_direction(a, row.partner[k]);
       const float d = dt2 * m.k_spring * (1.0f - rest / h) * (rest - r);  // Alg. 3 line 2
-      s.disp_x[i] -= 0.5f * d * u.x;                                      // line 3
-      s.disp_y[i] -= 0.5f * d * u.y;
-      s.disp_x[j] += 0.5f * d * u.x;
-      s.disp_y[j] += 0.5f * d * u.y;
+      s.corrections.disp_x[i] -= 0.5f * d * u.x;                          // line 3
+      s.corrections.disp_y[i] -= 0.5f * d * u.y;
+      s.corrections.disp_x[j] += 0.5f * d * u.x;
+      s.corrections.disp_y[j] += 0.5f * d * u.y;
       partners[a].push_back(row.partner[k]);
       rests[a].push_back(rest);
     }
@@ -91,7 +91,7 @@ void relax_springs_reference(WorldState& s, float dt) {
   }
   s.springs.assign(flat);
   std::fill(s.p.newborn.begin(), s.p.newborn.end(), 0);
-  apply_displacements(s);
+  apply_displacements(s.p, s.corrections, s.threads_pool());
 }
 
 }  // namespace ooze::detail

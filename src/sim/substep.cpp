@@ -50,7 +50,7 @@ const SubstepStage kStages[] = {
     // v += dt g (Alg. 1 line 3) and the user's push or pull.
     {"forces", always,
      [](const SubstepContext& c) {
-       apply_forces(c.s, c.dt);
+       apply_forces(c.s.p, c.s.settings.gravity, c.s.user_force, c.s.threads_pool(), c.dt);
        return true;
      }},
     // Viscosity impulses (Alg. 5).
@@ -62,7 +62,7 @@ const SubstepStage kStages[] = {
     // x_prev = x; x += dt v (Alg. 1 lines 8-10).
     {"predict", always,
      [](const SubstepContext& c) {
-       predict_positions(c.s, c.dt);
+       predict_positions(c.s.p, c.s.corrections, c.s.threads_pool(), c.dt);
        return true;
      }},
     // Spring adjustment and plasticity (Alg. 4), then displacements (Alg. 3).
@@ -90,7 +90,11 @@ const SubstepStage kStages[] = {
        return true;
      }},
     // v = (x - x_prev) / dt (Alg. 1 line 20) and the health scan.
-    {"velocity", always, [](const SubstepContext& c) { return update_velocities(c.s, c.dt); }},
+    {"velocity", always,
+     [](const SubstepContext& c) {
+       return update_velocities(c.s.p, c.s.corrections, c.s.settings.blowup_speed,
+                                c.s.threads_pool(), &c.s.failure, c.dt);
+     }},
 };
 
 constexpr size_t kStageCount = sizeof(kStages) / sizeof(kStages[0]);

@@ -184,6 +184,12 @@ class ScratchArena {
   size_t top_ = 0;
 };
 
+// The displacement of the current pass, and the sum of all position
+// corrections since the prediction (see apply_displacements).
+struct PositionCorrections {
+  std::vector<float> disp_x, disp_y, corr_x, corr_y;
+};
+
 // The passes' own working arrays, rebuilt every substep.
 struct PassScratch {
   // The grid stage (sort_by_cell): cells, the sort's order and its second buffer.
@@ -205,9 +211,7 @@ struct PassScratch {
   // The spring displacements' sums (springs.cpp), 3n each: the terms from the
   // row of cells above a particle, its own row and the row below.
   std::vector<float> spring_acc_x, spring_acc_y;
-  // Displacement of the current pass, and the sum of all position corrections
-  // since the prediction (see apply_displacements).
-  std::vector<float> disp_x, disp_y, corr_x, corr_y;
+  PositionCorrections corrections;
   // Copies with simd::kLanes of padding, for the vectorised neighbour loops.
   std::vector<float> pad_x, pad_y, pad_vx, pad_vy, pad_mass;
   // Sources and drains: which particles stay.
@@ -306,7 +310,8 @@ std::vector<int> material_indices_in_use(const WorldState& s);
 // (pair_kernels.hpp) call the copy built for this CPU.
 void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
 void sort_by_cell(WorldState& s);               // world.cpp
-void apply_forces(WorldState& s, float dt);     // forces.cpp
+// v += dt g, and the user's push or pull (forces.cpp).
+void apply_forces(Particles& p, Vec2 gravity, const UserForce& force, ThreadPool& pool, float dt);
 void apply_viscosity(WorldState& s, float dt);  // viscosity.cpp
 // Whether some particle's viscous damping may reach 1, for the fastest speed
 // and the materials present (viscosity_bound.cpp).
@@ -316,7 +321,8 @@ bool viscosity_may_overshoot(const WorldState& s, float dt, float max_speed_squa
 // scalar version the tests compare them with.
 void viscosity_impulses(WorldState& s, float dt);            // viscosity.cpp
 void viscosity_impulses_reference(WorldState& s, float dt);  // viscosity_reference.cpp
-void predict_positions(WorldState& s, float dt);             // forces.cpp
+// x_prev = x, x += dt v, and the corrections cleared (forces.cpp).
+void predict_positions(Particles& p, PositionCorrections& corrections, ThreadPool& pool, float dt);
 // Alg. 4 then Alg. 3, in one pass (springs.cpp).
 void relax_springs(WorldState& s, float dt);
 void relax_springs_reference(WorldState& s, float dt);  // springs_reference.cpp
@@ -361,8 +367,11 @@ void resolve_collisions(WorldState& s, float dt);        // collisions.cpp
 // two are equal in exact arithmetic; the second does not turn the rounding of
 // positions to float into velocity noise, and keeps pair passes' exact
 // antisymmetry, so momentum is conserved to the precision of the sums.
-void apply_displacements(WorldState& s);  // forces.cpp
-// v = (x - x_prev) / dt; returns false and fills s.failure on NaN or blow-up.
-bool update_velocities(WorldState& s, float dt);  // forces.cpp
+void apply_displacements(Particles& p, PositionCorrections& corrections,
+                         ThreadPool& pool);  // forces.cpp
+// v = (x - x_prev) / dt; returns false and fills the failure on NaN or a
+// speed above blowup_speed (forces.cpp).
+bool update_velocities(Particles& p, const PositionCorrections& corrections, float blowup_speed,
+                       ThreadPool& pool, Failure* failure, float dt);
 
 }  // namespace ooze::detail
