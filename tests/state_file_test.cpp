@@ -246,6 +246,20 @@ TEST(StateFile, RefusesForgedSettingsThatWouldHangOrOverflow) {
   EXPECT_NE(load_error(with_valid_checksum(infinite)).find("bad settings"), std::string::npos);
 }
 
+// A flag is saved as a byte, and only 0 and 1 are flags: any other value read
+// into a bool is undefined. The relaxation's `normalised` flag follows the
+// substep policy and the iteration count in the payload.
+TEST(StateFile, RefusesAFlagByteThatIsNeitherZeroNorOne) {
+  const std::string bytes = saved_bytes();
+  const size_t normalised = 20 + 7 * sizeof(float) + sizeof(SubstepPolicy) + sizeof(int);
+  ASSERT_EQ(bytes[normalised], 1);  // the default policy is normalised
+  std::string other = bytes;
+  other[normalised] = 0;
+  EXPECT_EQ(load_error(with_valid_checksum(other)), "");
+  other[normalised] = 2;
+  EXPECT_NE(load_error(with_valid_checksum(other)).find("flag value"), std::string::npos);
+}
+
 // Found by tests/fuzz/state_fuzzer.cpp: a forged particle 4e21 m away loaded,
 // and the next step cast its cell to an int out of range (undefined). A state
 // holds what a run can reach: particles inside the walls, finite velocities.
