@@ -14,8 +14,10 @@ seconds="${OOZE_FUZZ_SECONDS:-30}"
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(scene state)
 
+# The loaders are what is fuzzed: one copy of the pair kernels is enough (OOZE_DISPATCH).
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DOOZE_FUZZ=ON -DOOZE_BUILD_TESTS=OFF -DOOZE_BUILD_BENCHMARKS=OFF >/dev/null
+  -DOOZE_FUZZ=ON -DOOZE_BUILD_TESTS=OFF -DOOZE_BUILD_BENCHMARKS=OFF \
+  -DOOZE_DISPATCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]/%/_fuzzer}"
 
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
