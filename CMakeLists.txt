@@ -85,6 +85,17 @@ set(OOZE_DISPATCH_COPIES OFF)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT OOZE_MARCH_NATIVE)
   set(OOZE_DISPATCH_COPIES ${OOZE_DISPATCH})
   set(OOZE_BASE_INSTRUCTION_SET "x86-64")
+  # GNU ld (binutils) resolves section groups in a relocatable link; lld,
+  # which CMake may pick as the linker for clang, does not.
+  find_program(OOZE_GNU_LD NAMES ld.bfd ld)
+  find_program(OOZE_GNU_OBJCOPY NAMES objcopy)
+  if(OOZE_DISPATCH_COPIES)
+    execute_process(COMMAND ${OOZE_GNU_LD} --help OUTPUT_VARIABLE ooze_ld_help ERROR_QUIET)
+    if(NOT OOZE_GNU_OBJCOPY OR NOT ooze_ld_help MATCHES "force-group-allocation")
+      message(STATUS "No GNU ld with --force-group-allocation: one copy of the pair kernels")
+      set(OOZE_DISPATCH_COPIES OFF)
+    endif()
+  endif()
 elseif(OOZE_MARCH_NATIVE)
   set(OOZE_BASE_INSTRUCTION_SET "native")
 else()
@@ -102,9 +113,10 @@ function(ooze_add_pair_kernels isa)
   set(private ${CMAKE_CURRENT_BINARY_DIR}/pair_kernels_${isa}.o)
   add_custom_command(
     OUTPUT ${private}
-    COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${linked}
+    COMMAND ${OOZE_GNU_LD} -r --force-group-allocation -o ${linked}
             $<TARGET_OBJECTS:ooze_pair_kernels_${isa}>
-    COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=ooze_pair_kernels_isa_${isa} ${linked} ${private}
+    COMMAND ${OOZE_GNU_OBJCOPY} --keep-global-symbol=ooze_pair_kernels_isa_${isa} ${linked}
+            ${private}
     DEPENDS ooze_pair_kernels_${isa} $<TARGET_OBJECTS:ooze_pair_kernels_${isa}>
     COMMAND_EXPAND_LISTS VERBATIM)
   target_sources(ooze_sim PRIVATE ${private})
