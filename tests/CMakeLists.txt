@@ -33,6 +33,15 @@ if(NOT OOZE_SANITIZE)
   set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 300)
 endif()
 
+# Each extra copy of the pair kernels exports its table and nothing else.
+if(OOZE_DISPATCH_COPIES)
+  foreach(isa avx2 avx512)
+    add_test(NAME PairKernels.ExtraCopyExportsOnlyItsTable_${isa}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_kernel_symbols.sh
+                     ${PROJECT_BINARY_DIR}/pair_kernels_${isa}.o ooze_pair_kernels_isa_${isa})
+  endforeach()
+endif()
+
 # The real app, driven from outside: the sandbox in a window under its own
 # Xvfb (xdotool input, status lines and screenshots), and `ooze render` with
 # no display (ffprobe on the MP4, the PNG frames). They skip (exit 77) when
