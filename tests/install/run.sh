@@ -18,4 +18,8 @@ case "$output" in
   *"particles, t = 0.167"*) ;;
   *) echo "unexpected output from the installed-package consumer"; exit 1 ;;
 esac
+case "$output" in
+  *"pair kernels: "*"; in use: "*) ;;
+  *) echo "the installed-package consumer did not list the pair kernels"; exit 1 ;;
+esac
 "$work/prefix/bin/ooze" check dam_break
