@@ -120,8 +120,8 @@ void apply_boundary_reactions(WorldState& s, float dt) {
 }
 
 // What a particle's density counts besides other particles: the body's side
-// of its neighbourhood as the mirror image of the lattice (the table above),
-// and the walls' mirror images when mirror_walls is on (section 7).
+// of its neighbourhood as the lattice continued into the body (the table
+// above), and the walls' mirror images when mirror_walls is on (section 7).
 void add_boundary_density(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
                           float* rho_near) {
   if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {

@@ -19,8 +19,8 @@ namespace ooze::detail {
 
 class BodyEngine;
 
-// Mirror-lattice sums for boundary handling next to bodies, tabulated against
-// the distance d in [0, h] from the surface (body_boundary.cpp).
+// Kernel sums of the lattice continued into a body, for boundary handling next to it, tabulated
+// against the distance d in [0, h] from the surface (body_boundary.cpp).
 struct BoundaryTable {
   static constexpr int kSize = 64;
   float step = 0;
@@ -199,7 +199,7 @@ struct PassScratch {
   Particles scratch;
   // The body boundary (find_body_boundaries): per particle, the nearest body
   // within h - s/2 (-1: none), the distance to its surface, the outward normal
-  // there, and the mirror displacement given.
+  // there, and the boundary displacement given.
   std::vector<int> boundary_body;
   std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
   // The relaxation: densities, then pressures, and the pressures its
