@@ -85,9 +85,10 @@ TEST(Invariants, ASpringToAParticleThatIsGoneIsFound) {
 TEST(Invariants, OverwrittenPaddingIsFound) {
   World w = stepped_world();
   detail::WorldState& s = w.state();
-  ASSERT_EQ(s.pad_x.size(), s.n() + 8);
-  s.pad_x[s.n() + 3] = 0.5f;
-  EXPECT_TRUE(names(world_invariant_problem(s), "padding of pad_x")) << world_invariant_problem(s);
+  ASSERT_EQ(s.padded.x.size(), s.n() + 8);
+  s.padded.x[s.n() + 3] = 0.5f;
+  EXPECT_TRUE(names(world_invariant_problem(s), "padding of padded.x"))
+      << world_invariant_problem(s);
 }
 
 TEST(Invariants, AScratchArrayStillLentIsFound) {

@@ -43,13 +43,16 @@ class ReferencePasses : public ::testing::TestWithParam<const char*> {};
 void expect_relaxation_matches_the_reference(World& w) {
   detail::WorldState& s = w.state();
   const float dt = substep_dt(w);
-  detail::relaxation_displacements_reference(s, dt);
+  const detail::NeighbourPassInputs in = detail::neighbour_pass_inputs(s);
+  detail::find_body_boundaries(in, s.bodies.empty() ? nullptr : s.engine.get(), s.body_boundary);
+  detail::relaxation_displacements_reference(in, s.body_boundary, s.relaxation, s.corrections, dt);
   const std::vector<float> ref_x = s.corrections.disp_x, ref_y = s.corrections.disp_y,
-                           ref_p = s.pressure;
-  detail::relaxation_displacements(s, dt);
+                           ref_p = s.relaxation.pressure;
+  detail::relaxation_displacements(in, s.body_boundary, s.relaxation, s.padded, s.arena,
+                                   s.corrections, dt);
   const size_t n = s.n();
   ASSERT_GT(n, 100u);
-  EXPECT_LT(relative_difference(s.pressure, ref_p, n), 1e-5);
+  EXPECT_LT(relative_difference(s.relaxation.pressure, ref_p, n), 1e-5);
   EXPECT_LT(relative_difference(s.corrections.disp_x, ref_x, n), 1e-4);
   EXPECT_LT(relative_difference(s.corrections.disp_y, ref_y, n), 1e-4);
 }
@@ -75,12 +78,13 @@ TEST_P(ReferencePasses, ViscosityMatchesTheScalarReference) {
   World w = world_in_motion(GetParam(), 30);
   detail::WorldState& s = w.state();
   const float dt = substep_dt(w);
-  detail::viscosity_impulses_reference(s, dt);
-  const std::vector<float> ref_x = s.dvx, ref_y = s.dvy;
-  detail::viscosity_impulses(s, dt);
+  const detail::NeighbourPassInputs in = detail::neighbour_pass_inputs(s);
+  detail::VelocityChanges reference, vectorised;
+  detail::viscosity_impulses_reference(in, reference, dt);
+  detail::viscosity_impulses(in, s.padded, s.arena, vectorised, dt);
   const size_t n = s.n();
-  EXPECT_LT(relative_difference(s.dvx, ref_x, n), 1e-4);
-  EXPECT_LT(relative_difference(s.dvy, ref_y, n), 1e-4);
+  EXPECT_LT(relative_difference(vectorised.dvx, reference.dvx, n), 1e-4);
+  EXPECT_LT(relative_difference(vectorised.dvy, reference.dvy, n), 1e-4);
 }
 
 // The spring pass (springs.cpp) against springs_reference.cpp, from two
@@ -111,8 +115,15 @@ void expect_springs_match_the_reference(const WorldConfig& config, int steps,
     detail::sort_by_cell(w->state());
     detail::predict_positions(w->state().p, w->state().corrections, w->state().threads_pool(), dt);
   }
-  detail::relax_springs(vectorised.state(), dt);
-  detail::relax_springs_reference(reference.state(), dt);
+  // Then the spring pass, and its displacements applied, as the springs stage does.
+  detail::WorldState& v = vectorised.state();
+  detail::relax_springs(detail::neighbour_pass_inputs(v), v.index_of_id, v.springs, v.padded,
+                        v.arena, v.corrections, dt);
+  detail::WorldState& r = reference.state();
+  detail::relax_springs_reference(detail::neighbour_pass_inputs(r), r.index_of_id, r.springs,
+                                  r.corrections, dt);
+  for (detail::WorldState* s : {&v, &r})
+    detail::apply_displacements(s->p, s->corrections, s->threads_pool());
   const detail::Springs::Flat a = vectorised.state().springs.flatten();
   const detail::Springs::Flat b = reference.state().springs.flatten();
   ASSERT_GT(a.partner.size(), 100u);

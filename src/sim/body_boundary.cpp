@@ -26,9 +26,8 @@
 
 namespace ooze::detail {
 
-void build_boundary_table(WorldState& s) {
-  const float h = s.settings.h, sp = s.settings.spacing;
-  BoundaryTable& t = s.boundary_table;
+void build_boundary_table(const WorldSettings& set, BoundaryTable& t) {
+  const float h = set.h, sp = set.spacing;
   const int n = BoundaryTable::kSize;
   t.step = h / (n - 1);
   const int reach = static_cast<int>(std::ceil(h / sp)) + 1;
@@ -54,106 +53,110 @@ void build_boundary_table(WorldState& s) {
   }
 }
 
-bool find_body_boundaries(WorldState& s) {
-  const size_t n = s.n();
-  if (s.bodies.empty() || !s.engine) {
-    s.boundary_body.clear();  // the relaxation skips the boundary for empty arrays
-    s.boundary_push_x.clear();
-    s.boundary_push_y.clear();
+bool find_body_boundaries(const NeighbourPassInputs& in, const BodyEngine* engine,
+                          BodyBoundary& out) {
+  const size_t n = in.n();
+  if (engine == nullptr || engine->size() == 0) {
+    out.body.clear();  // the relaxation skips the boundary for empty arrays
+    out.push_x.clear();
+    out.push_y.clear();
     return false;
   }
-  s.boundary_body.assign(n, -1);
-  s.boundary_push_x.resize(n);
-  s.boundary_push_y.resize(n);
-  s.boundary_distance.resize(n);
-  s.boundary_nx.resize(n);
-  s.boundary_ny.resize(n);
-  const float h = s.settings.h, r_c = s.collision_radius;
-  const float boundary_reach = h - 0.5f * s.settings.spacing;
-  const int nx = s.grid.nx();
-  for (size_t k = 0; k < s.bodies.size(); ++k) {
-    const b2Body* body = s.engine->body(k);
+  out.body.assign(n, -1);
+  out.push_x.resize(n);
+  out.push_y.resize(n);
+  out.distance.resize(n);
+  out.nx.resize(n);
+  out.ny.resize(n);
+  const float h = in.settings.h, r_c = in.derived.collision_radius;
+  const float boundary_reach = h - 0.5f * in.settings.spacing;
+  const NeighbourGrid& grid = in.grid;
+  const int nx = grid.nx();
+  for (size_t k = 0; k < engine->size(); ++k) {
+    const b2Body* body = engine->body(k);
     const Vec2 pos{body->GetPosition().x, body->GetPosition().y};
     const float c = std::cos(body->GetAngle()), sn = std::sin(body->GetAngle());
-    const BodyShape& shape = s.body_shapes[k];
+    const BodyShape& shape = in.derived.body_shapes[k];
     const float reach = shape.reach() + 2 * h;
-    const uint32_t lo = s.grid.cell_of(pos.x - reach, pos.y - reach);
-    const uint32_t hi = s.grid.cell_of(pos.x + reach, pos.y + reach);
+    const uint32_t lo = grid.cell_of(pos.x - reach, pos.y - reach);
+    const uint32_t hi = grid.cell_of(pos.x + reach, pos.y + reach);
     for (int row = static_cast<int>(lo) / nx; row <= static_cast<int>(hi) / nx; ++row)
-      for (uint32_t i = s.grid.cell_begin(row * nx + lo % nx);
-           i < s.grid.cell_end(row * nx + hi % nx); ++i) {
-        const Vec2 r{s.p.x[i] - pos.x, s.p.y[i] - pos.y};
+      for (uint32_t i = grid.cell_begin(row * nx + lo % nx); i < grid.cell_end(row * nx + hi % nx);
+           ++i) {
+        const Vec2 r{in.p.x[i] - pos.x, in.p.y[i] - pos.y};
         const Vec2 local{c * r.x + sn * r.y, -sn * r.x + c * r.y};
         Vec2 nl;
         // Distance to the body's own surface (the shape is grown by r_c).
         const float d = std::max(0.0f, shape.distance(local, &nl) + r_c);
         if (d >= boundary_reach) continue;  // no lattice row beyond the surface within h
-        if (s.boundary_body[i] >= 0 && s.boundary_distance[i] <= d) continue;
-        s.boundary_body[i] = static_cast<int>(k);
-        s.boundary_distance[i] = d;
-        s.boundary_nx[i] = c * nl.x - sn * nl.y;
-        s.boundary_ny[i] = sn * nl.x + c * nl.y;
+        if (out.body[i] >= 0 && out.distance[i] <= d) continue;
+        out.body[i] = static_cast<int>(k);
+        out.distance[i] = d;
+        out.nx[i] = c * nl.x - sn * nl.y;
+        out.ny[i] = sn * nl.x + c * nl.y;
       }
   }
   return true;
 }
 
-void apply_boundary_reactions(WorldState& s, float dt) {
-  if (s.bodies.empty() || !s.engine) return;
-  std::vector<b2Vec2> impulse(s.bodies.size(), b2Vec2(0, 0));
-  std::vector<float> angular(s.bodies.size(), 0.0f);
+void apply_boundary_reactions(const Particles& p, const DerivedConstants& derived,
+                              const BodyBoundary& boundary, const std::vector<BodyState>& bodies,
+                              BodyEngine& engine, float dt) {
+  if (bodies.empty() || boundary.empty()) return;
+  std::vector<b2Vec2> impulse(bodies.size(), b2Vec2(0, 0));
+  std::vector<float> angular(bodies.size(), 0.0f);
   const float inv_dt = 1.0f / dt;
-  for (size_t i = 0; i < s.n(); ++i) {
-    const int k = s.boundary_body[i];
+  for (size_t i = 0; i < p.size(); ++i) {
+    const int k = boundary.body[i];
     if (k < 0) continue;
-    const float mass = s.mc[s.p.material[i]].mass;
-    const b2Vec2 j(-mass * s.boundary_push_x[i] * inv_dt, -mass * s.boundary_push_y[i] * inv_dt);
-    const b2Vec2 center = s.engine->body(k)->GetWorldCenter();
+    const float mass = derived.mc[p.material[i]].mass;
+    const b2Vec2 j(-mass * boundary.push_x[i] * inv_dt, -mass * boundary.push_y[i] * inv_dt);
+    const b2Vec2 center = engine.body(k)->GetWorldCenter();
     impulse[k] += j;
-    angular[k] += (s.p.x[i] - center.x) * j.y - (s.p.y[i] - center.y) * j.x;
+    angular[k] += (p.x[i] - center.x) * j.y - (p.y[i] - center.y) * j.x;
   }
-  for (size_t k = 0; k < s.bodies.size(); ++k) {
-    if (!s.bodies[k].def.dynamic) continue;
-    s.engine->body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
-    s.engine->body(k)->ApplyAngularImpulse(angular[k], true);
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    if (!bodies[k].def.dynamic) continue;
+    engine.body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
+    engine.body(k)->ApplyAngularImpulse(angular[k], true);
   }
 }
 
 // What a particle's density counts besides other particles: the body's side
 // of its neighbourhood as the lattice continued into the body (the table
 // above), and the walls' mirror images when mirror_walls is on (section 7).
-void add_boundary_density(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
-                          float* rho_near) {
-  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
-    const BoundaryTable& t = s.boundary_table;
-    *rho += BoundaryTable::lookup(t.density, t.step, s.boundary_distance[i]);
-    *rho_near += BoundaryTable::lookup(t.near_density, t.step, s.boundary_distance[i]);
+void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
+                          const float* x, const float* y, float* rho, float* rho_near) {
+  if (!boundary.empty() && boundary.body[i] >= 0) {
+    const BoundaryTable& t = in.derived.boundary_table;
+    *rho += BoundaryTable::lookup(t.density, t.step, boundary.distance[i]);
+    *rho_near += BoundaryTable::lookup(t.near_density, t.step, boundary.distance[i]);
   }
-  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i]))
-    add_wall_images(s, i, x, y, rho, rho_near);
+  if (in.settings.mirror_walls && near_a_wall(in.settings, x[i], y[i]))
+    add_wall_images(in, i, x, y, rho, rho_near);
 }
 
 // What a particle is pushed by besides other particles: the body boundary's
 // table (MODEL.md section 13), kept per particle for the body's reaction, and
 // the walls' mirror images when mirror_walls is on (section 7). A net pull
 // from the body is scaled by the material's attraction factor, as a pair's.
-void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
-                               const float* pressure, const float* pressure_near, float dt2,
-                               float* dx, float* dy) {
-  if (!s.boundary_body.empty() && s.boundary_body[i] >= 0) {
-    const BoundaryTable& t = s.boundary_table;
-    const float dist = s.boundary_distance[i];
-    const size_t mi = s.p.material[i];
+void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
+                               const float* x, const float* y, const float* pressure,
+                               const float* pressure_near, float dt2, float* dx, float* dy) {
+  if (!boundary.empty() && boundary.body[i] >= 0) {
+    const BoundaryTable& t = in.derived.boundary_table;
+    const float dist = boundary.distance[i];
+    const size_t mi = in.p.material[i];
     float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
                      pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
-    d = d < 0 ? d * s.pair_attraction[mi * s.nmat() + mi] : d;
-    s.boundary_push_x[i] = d * s.boundary_nx[i];
-    s.boundary_push_y[i] = d * s.boundary_ny[i];
-    *dx += s.boundary_push_x[i];
-    *dy += s.boundary_push_y[i];
+    d = d < 0 ? d * in.derived.pair_attraction[mi * in.nmat() + mi] : d;
+    boundary.push_x[i] = d * boundary.nx[i];
+    boundary.push_y[i] = d * boundary.ny[i];
+    *dx += boundary.push_x[i];
+    *dy += boundary.push_y[i];
   }
-  if (s.settings.mirror_walls && near_a_wall(s.settings, x[i], y[i])) {
-    const Vec2 wall = wall_image_push(s, i, x, y, pressure, pressure_near, dt2);
+  if (in.settings.mirror_walls && near_a_wall(in.settings, x[i], y[i])) {
+    const Vec2 wall = wall_image_push(in, i, x, y, pressure, pressure_near, dt2);
     *dx += wall.x;
     *dy += wall.y;
   }

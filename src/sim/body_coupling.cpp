@@ -48,14 +48,14 @@ struct Contact {
 
 }  // namespace
 
-void couple_bodies(WorldState& s, float dt) {
-  if (s.bodies.empty()) return;
-  BodyEngine& engine = *s.engine;
+void couple_bodies(Particles& p, PositionCorrections& corrections, const NeighbourPassInputs& in,
+                   const std::vector<BodyState>& bodies, const BodyGrab& grab, BodyEngine& engine,
+                   float dt) {
+  if (bodies.empty()) return;
   std::vector<Pose> before(engine.size());
   for (size_t k = 0; k < engine.size(); ++k)
     before[k] = pose_of(engine.body(k));
-  const BodyGrab& grab = s.body_grab;
-  if (grab.active && grab.body < engine.size() && s.bodies[grab.body].def.dynamic) {
+  if (grab.active && grab.body < engine.size() && bodies[grab.body].def.dynamic) {
     // The sandbox's mouse joint: F = m (k (target - anchor) - c v_anchor).
     b2Body* body = engine.body(grab.body);
     const b2Vec2 anchor = body->GetWorldPoint(b2Vec2(grab.local_anchor.x, grab.local_anchor.y));
@@ -68,20 +68,21 @@ void couple_bodies(WorldState& s, float dt) {
   }
   engine.step(dt);
 
+  const std::vector<MaterialConstants>& mc = in.derived.mc;
   float stick_reach = 0;
-  for (const MaterialConstants& m : s.mc)
+  for (const MaterialConstants& m : mc)
     stick_reach = std::max(stick_reach, m.stick_distance);
-  std::vector<float> material_mu(s.nmat());
-  for (size_t m = 0; m < s.nmat(); ++m)
-    material_mu[m] = friction_per_substep(s.mc[m].friction, dt);
-  Particles& p = s.p;
+  std::vector<float> material_mu(mc.size());
+  for (size_t m = 0; m < mc.size(); ++m)
+    material_mu[m] = friction_per_substep(mc[m].friction, dt);
+  const NeighbourGrid& grid = in.grid;
   std::vector<uint32_t> candidates;
   std::vector<Contact> contacts;
 
   for (size_t k = 0; k < engine.size(); ++k) {
     b2Body* body = engine.body(k);
-    const BodyDef& def = s.bodies[k].def;
-    const BodyShape& shape = s.body_shapes[k];
+    const BodyDef& def = bodies[k].def;
+    const BodyShape& shape = in.derived.body_shapes[k];
     const Pose now = pose_of(body);
     const Pose& then = before[k];
     const float body_mu =
@@ -90,24 +91,24 @@ void couple_bodies(WorldState& s, float dt) {
 
     // Candidates: the grid cells under the body's bounds, grown by how far
     // particles can have moved since they were binned (under h).
-    const float reach = shape.reach() + stick_reach + s.settings.h;
-    const uint32_t lo = s.grid.cell_of(now.position.x - reach, now.position.y - reach);
-    const uint32_t hi = s.grid.cell_of(now.position.x + reach, now.position.y + reach);
-    const int nx = s.grid.nx();
+    const float reach = shape.reach() + stick_reach + in.settings.h;
+    const uint32_t lo = grid.cell_of(now.position.x - reach, now.position.y - reach);
+    const uint32_t hi = grid.cell_of(now.position.x + reach, now.position.y + reach);
+    const int nx = grid.nx();
     candidates.clear();
     for (int row = static_cast<int>(lo) / nx; row <= static_cast<int>(hi) / nx; ++row)
-      for (uint32_t i = s.grid.cell_begin(row * nx + lo % nx);
-           i < s.grid.cell_end(row * nx + hi % nx); ++i)
+      for (uint32_t i = grid.cell_begin(row * nx + lo % nx); i < grid.cell_end(row * nx + hi % nx);
+           ++i)
         candidates.push_back(i);
     contacts.assign(candidates.size(), {});
 
     const b2Vec2 center = body->GetWorldCenter();
     const b2Vec2 v_center = body->GetLinearVelocity();
     const float omega = body->GetAngularVelocity();
-    s.threads_pool().parallel_for(0, candidates.size(), 512, [&](size_t begin, size_t end) {
+    in.pool.parallel_for(0, candidates.size(), 512, [&](size_t begin, size_t end) {
       for (size_t c = begin; c < end; ++c) {
         const uint32_t i = candidates[c];
-        const MaterialConstants& m = s.mc[p.material[i]];
+        const MaterialConstants& m = mc[p.material[i]];
         const Vec2 prev{p.px[i], p.py[i]};
         const Vec2 x0{p.x[i], p.y[i]};
         Vec2 local = to_local(now, x0);
@@ -164,9 +165,9 @@ void couple_bodies(WorldState& s, float dt) {
       const uint32_t i = candidates[c];
       p.x[i] += ct.dx.x;
       p.y[i] += ct.dx.y;
-      s.corrections.corr_x[i] += ct.dx.x;
-      s.corrections.corr_y[i] += ct.dx.y;
-      const float mass = s.mc[p.material[i]].mass;
+      corrections.corr_x[i] += ct.dx.x;
+      corrections.corr_y[i] += ct.dx.y;
+      const float mass = mc[p.material[i]].mass;
       const b2Vec2 j(-mass * ct.dx.x * inv_dt, -mass * ct.dx.y * inv_dt);
       impulse += j;
       angular += (ct.point.x - center.x) * j.y - (ct.point.y - center.y) * j.x;

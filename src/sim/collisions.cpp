@@ -115,26 +115,27 @@ float obstacle_distance(const ObstacleShape& s, Vec2 p, Vec2* normal) {
 
 }  // namespace
 
-void resolve_collisions(WorldState& s, float dt) {
-  const WorldSettings& set = s.settings;
-  const float r_c = s.collision_radius;
+void resolve_collisions(Particles& p, PositionCorrections& corrections, const WorldSettings& set,
+                        const DerivedConstants& derived, ThreadPool& pool, float dt) {
+  const float r_c = derived.collision_radius;
   const float lo_x = r_c, hi_x = set.width - r_c, lo_y = r_c, hi_y = set.height - r_c;
-  Particles& p = s.p;
-  std::vector<float> material_mu(s.nmat()), shape_mu(s.shapes.size());
-  for (size_t m = 0; m < s.nmat(); ++m)
-    material_mu[m] = friction_per_substep(s.mc[m].friction, dt);
-  for (size_t k = 0; k < s.shapes.size(); ++k)
-    shape_mu[k] = s.shapes[k].friction >= 0 ? friction_per_substep(s.shapes[k].friction, dt) : -1;
+  const std::vector<MaterialConstants>& mc = derived.mc;
+  const std::vector<ObstacleShape>& shapes = derived.shapes;
+  std::vector<float> material_mu(mc.size()), shape_mu(shapes.size());
+  for (size_t m = 0; m < mc.size(); ++m)
+    material_mu[m] = friction_per_substep(mc[m].friction, dt);
+  for (size_t k = 0; k < shapes.size(); ++k)
+    shape_mu[k] = shapes[k].friction >= 0 ? friction_per_substep(shapes[k].friction, dt) : -1;
   const float wall_mu =
       set.wall_friction >= 0 ? friction_per_substep(set.wall_friction, dt) : -1.0f;
   auto resolve = [&](size_t i) {
-    const MaterialConstants& m = s.mc[p.material[i]];
+    const MaterialConstants& m = mc[p.material[i]];
     const float mu_material = material_mu[p.material[i]];
     const Vec2 prev{p.px[i], p.py[i]};
     Vec2 x{p.x[i], p.y[i]};
 
-    for (size_t k = 0; k < s.shapes.size(); ++k) {
-      const ObstacleShape& shape = s.shapes[k];
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      const ObstacleShape& shape = shapes[k];
       const float mu = shape_mu[k] >= 0 ? shape_mu[k] : mu_material;
       const float k_stick = shape.stickiness >= 0 ? shape.stickiness : m.stickiness;
       Vec2 n;
@@ -183,8 +184,8 @@ void resolve_collisions(WorldState& s, float dt) {
       apply_stickiness(x, {0, 1}, x.y - lo_y, k_stick, m.stick_distance, dt);
       apply_stickiness(x, {0, -1}, hi_y - x.y, k_stick, m.stick_distance, dt);
     }
-    s.corrections.corr_x[i] += x.x - p.x[i];
-    s.corrections.corr_y[i] += x.y - p.y[i];
+    corrections.corr_x[i] += x.x - p.x[i];
+    corrections.corr_y[i] += x.y - p.y[i];
     p.x[i] = x.x;
     p.y[i] = x.y;
   };
@@ -193,14 +194,14 @@ void resolve_collisions(WorldState& s, float dt) {
   // vector test (most of a tank's particles; the scalar path cost 4% of a
   // water substep).
   float margin = 0;  // the widest stickiness range that acts on the walls
-  for (size_t k = 0; k < s.nmat(); ++k) {
-    const float k_stick = set.wall_stickiness >= 0 ? set.wall_stickiness : s.mc[k].stickiness;
-    if (k_stick > 0) margin = std::max(margin, s.mc[k].stick_distance);
+  for (const MaterialConstants& m : mc) {
+    const float k_stick = set.wall_stickiness >= 0 ? set.wall_stickiness : m.stickiness;
+    if (k_stick > 0) margin = std::max(margin, m.stick_distance);
   }
-  const bool walls_only = s.shapes.empty();
+  const bool walls_only = shapes.empty();
   const simd::vfloat free_lo_x = simd::splat(lo_x + margin), free_hi_x = simd::splat(hi_x - margin);
   const simd::vfloat free_lo_y = simd::splat(lo_y + margin), free_hi_y = simd::splat(hi_y - margin);
-  s.threads_pool().parallel_for(0, s.n(), kGrain, [&](size_t begin, size_t end) {
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
     size_t i = begin;
     if (walls_only) {
       for (; i + simd::kLanes <= end; i += simd::kLanes) {

@@ -86,40 +86,47 @@ struct PassPressures {
 
 }  // namespace
 
-void relaxation_displacements(WorldState& s, float dt, int iteration) {
-  const size_t n = s.n();
-  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
+void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                              RelaxationScratch& scratch, PaddedParticles& padded,
+                              ScratchArena& arena, PositionCorrections& out, float dt,
+                              int iteration) {
+  const size_t n = in.n();
+  const float h = in.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const float dt2 = dt * dt;
-  const size_t nm = s.nmat();
+  const size_t nm = in.nmat();
   // Far-away padding: a padded lane is never within h of anything.
-  padded_copies(s.threads_pool(),
-                {{&s.p.x, &s.pad_x, kPaddingPosition}, {&s.p.y, &s.pad_y, kPaddingPosition}});
-  const float* x = s.pad_x.data();
-  const float* y = s.pad_y.data();
-  const uint16_t* mat = s.p.material.data();
-  const uint32_t* id = s.p.id.data();
+  padded_copies(in.pool,
+                {{&in.p.x, &padded.x, kPaddingPosition}, {&in.p.y, &padded.y, kPaddingPosition}});
+  const float* x = padded.x.data();
+  const float* y = padded.y.data();
+  const uint16_t* mat = in.p.material.data();
+  const uint32_t* id = in.p.id.data();
   // Padded with zeros: the displacement pass loads them eight at a time.
-  s.pressure.resize(n + simd::kLanes);
-  s.pressure_near.resize(n + simd::kLanes);
-  std::fill(s.pressure.begin() + n, s.pressure.end(), 0.0f);
-  std::fill(s.pressure_near.begin() + n, s.pressure_near.end(), 0.0f);
-  s.corrections.disp_x.resize(n);
-  s.corrections.disp_y.resize(n);
-  const bool near_bodies = find_body_boundaries(s);
-  const bool mirror_walls = s.settings.mirror_walls;
-  float* pressure = s.pressure.data();
-  float* pressure_near = s.pressure_near.data();
-  const RelaxationPolicy& policy = s.settings.relaxation;
+  scratch.pressure.resize(n + simd::kLanes);
+  scratch.pressure_near.resize(n + simd::kLanes);
+  std::fill(scratch.pressure.begin() + n, scratch.pressure.end(), 0.0f);
+  std::fill(scratch.pressure_near.begin() + n, scratch.pressure_near.end(), 0.0f);
+  out.disp_x.resize(n);
+  out.disp_y.resize(n);
+  const bool near_bodies = !boundary.empty();
+  const bool mirror_walls = in.settings.mirror_walls;
+  float* pressure = scratch.pressure.data();
+  float* pressure_near = scratch.pressure_near.data();
+  const RelaxationPolicy& policy = in.settings.relaxation;
   const bool iterative = policy.iterations > 1 || policy.normalised;
-  s.applied_pressure.resize(iterative ? n : 0);
-  s.applied_pressure_near.resize(iterative ? n : 0);
-  const PassPressures pass_pressures{
-      policy, iteration, dt2, inv_h, s.applied_pressure.data(), s.applied_pressure_near.data()};
+  scratch.applied_pressure.resize(iterative ? n : 0);
+  scratch.applied_pressure_near.resize(iterative ? n : 0);
+  const PassPressures pass_pressures{policy,
+                                     iteration,
+                                     dt2,
+                                     inv_h,
+                                     scratch.applied_pressure.data(),
+                                     scratch.applied_pressure_near.data()};
 
-  const std::vector<float> mass = material_masses(s);
-  const float* attraction = s.pair_attraction.data();
-  const bool one_material = fill_padded_masses(s);
-  const float* pmass = s.pad_mass.data();
+  const std::vector<float> mass = material_masses(in.derived.mc);
+  const float* attraction = in.derived.pair_attraction.data();
+  const bool one_material = fill_padded_masses(in.p, in.derived.mc, in.pool, padded);
+  const float* pmass = padded.mass.data();
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
   const vfloat zero = simd::splat(0.0f);
 
@@ -128,11 +135,11 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
     // get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are summed
     // into pressure and pressure_near, which hold the densities until the
     // pressures replace them below.
-    ScratchArena::Lease density_below(s.arena, 2, n);  // the sweep's sums from the row below
+    ScratchArena::Lease density_below(arena, 2, n);  // the sweep's sums from the row below
     float* rho_below = density_below[0];
     float* rho_near_below = density_below[1];
     const PairSums<2> densities{{pressure, pressure_near}, {rho_below, rho_near_below}};
-    sweep_pairs_once<2>(s, densities, [&](uint32_t i) {
+    sweep_pairs_once<2>(in.grid, in.pool, densities, [&](uint32_t i) {
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
@@ -144,12 +151,14 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
         to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
       };
     });
-    s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+    in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         float rho_i = pressure[i] + rho_below[i];
         float rho_near_i = pressure_near[i] + rho_near_below[i];
-        if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho_i, &rho_near_i);
-        pass_pressures(i, s.mc[mat[i]], rho_i, rho_near_i, &pressure[i], &pressure_near[i]);
+        if (near_bodies || mirror_walls)
+          add_boundary_density(in, boundary, i, x, y, &rho_i, &rho_near_i);
+        pass_pressures(i, in.derived.mc[mat[i]], rho_i, rho_near_i, &pressure[i],
+                       &pressure_near[i]);
       }
     });
   }
@@ -159,14 +168,13 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
   const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
   const vfloat half_dt2v = simd::splat(0.5f * dt2);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
-  ScratchArena::Lease displacement_below(s.arena, 2, n);
+  ScratchArena::Lease displacement_below(arena, 2, n);
   float* dx_below = displacement_below[0];
   float* dy_below = displacement_below[1];
-  const PairSums<2> displacements{{s.corrections.disp_x.data(), s.corrections.disp_y.data()},
-                                  {dx_below, dy_below}};
+  const PairSums<2> displacements{{out.disp_x.data(), out.disp_y.data()}, {dx_below, dy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     constexpr bool kOneMaterial = decltype(one_material_flag)::value;
-    sweep_pairs_once<2>(s, displacements, [&](uint32_t i) {
+    sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(pressure[i]), p_near_i = simd::splat(pressure_near[i]);
@@ -211,24 +219,17 @@ void relaxation_displacements(WorldState& s, float dt, int iteration) {
       };
     });
   });
-  float* disp_x = s.corrections.disp_x.data();
-  float* disp_y = s.corrections.disp_y.data();
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+  float* disp_x = out.disp_x.data();
+  float* disp_y = out.disp_y.data();
+  in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
-      add_boundary_displacement(s, i, x, y, pressure, pressure_near, dt2, &dx_sum, &dy_sum);
+      add_boundary_displacement(in, boundary, i, x, y, pressure, pressure_near, dt2, &dx_sum,
+                                &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }
   });
-}
-
-void relax_density(WorldState& s, float dt) {
-  for (int iteration = 0; iteration < s.settings.relaxation.iterations; ++iteration) {
-    OOZE_ISA::relaxation_displacements(s, dt, iteration);
-    apply_displacements(s.p, s.corrections, s.threads_pool());
-    apply_boundary_reactions(s, dt);
-  }
 }
 
 }  // namespace OOZE_ISA

@@ -31,32 +31,34 @@ namespace {
 constexpr size_t kGrain = 1024;
 }
 
-void relaxation_displacements_reference(WorldState& s, float dt) {
-  const size_t n = s.n();
-  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
+void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                                        RelaxationScratch& scratch, PositionCorrections& out,
+                                        float dt) {
+  const size_t n = in.n();
+  const float h = in.settings.h, inv_h = 1.0f / h, h2 = h * h;
   const float dt2 = dt * dt;
-  const size_t nm = s.nmat();
-  const float* x = s.p.x.data();
-  const float* y = s.p.y.data();
-  const uint16_t* mat = s.p.material.data();
-  const uint32_t* id = s.p.id.data();
-  s.pressure.resize(n);
-  s.pressure_near.resize(n);
-  float* pressure = s.pressure.data();
-  float* pressure_near = s.pressure_near.data();
-  s.corrections.disp_x.resize(n);
-  s.corrections.disp_y.resize(n);
-  const bool near_bodies = find_body_boundaries(s);
-  const bool mirror_walls = s.settings.mirror_walls;
+  const size_t nm = in.nmat();
+  const float* x = in.p.x.data();
+  const float* y = in.p.y.data();
+  const uint16_t* mat = in.p.material.data();
+  const uint32_t* id = in.p.id.data();
+  scratch.pressure.resize(n);
+  scratch.pressure_near.resize(n);
+  float* pressure = scratch.pressure.data();
+  float* pressure_near = scratch.pressure_near.data();
+  out.disp_x.resize(n);
+  out.disp_y.resize(n);
+  const bool near_bodies = !boundary.empty();
+  const bool mirror_walls = in.settings.mirror_walls;
 
-  const std::vector<float> mass = material_masses(s);
-  const float* attraction = s.pair_attraction.data();
+  const std::vector<float> mass = material_masses(in.derived.mc);
+  const float* attraction = in.derived.pair_attraction.data();
 
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+  in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const float xi = x[i], yi = y[i];
       float rho = 0, rho_near = 0;
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+      for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
         for (uint32_t j = b; j < e; ++j) {
           const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
           const float a = (r2 < h2 && j != i) ? 1.0f - std::sqrt(r2) * inv_h : 0.0f;  // 1 - q
@@ -64,11 +66,11 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
           rho_near += a * a * a;  // Alg. 2 line 9
         }
       });
-      if (near_bodies || mirror_walls) add_boundary_density(s, i, x, y, &rho, &rho_near);
-      const MaterialConstants& m = s.mc[mat[i]];
+      if (near_bodies || mirror_walls) add_boundary_density(in, boundary, i, x, y, &rho, &rho_near);
+      const MaterialConstants& m = in.derived.mc[mat[i]];
       // The first iteration's normalisation (RelaxationPolicy)
       const float scale =
-          s.settings.relaxation.normalised
+          in.settings.relaxation.normalised
               ? 1.0f / relaxation_softening(dt2 * pressure_response(m, rho, rho_near, inv_h))
               : 1.0f;
       pressure[i] = m.k * (rho - m.rho0) * scale;      // Alg. 2 line 11
@@ -76,10 +78,10 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
     }
   });
 
-  float* disp_x = s.corrections.disp_x.data();
-  float* disp_y = s.corrections.disp_y.data();
+  float* disp_x = out.disp_x.data();
+  float* disp_y = out.disp_y.data();
   const float coincident = kCoincidentFraction * h;
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+  in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
       const float mass_i = mass[mi], xi = x[i], yi = y[i];
@@ -95,7 +97,7 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
         d = d < 0 ? d * attract : d;
         return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, mass-aware
       };
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+      for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
         for (uint32_t j = b; j < e; ++j) {
           const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
           const float r = std::sqrt(r2);
@@ -109,7 +111,7 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
       });
       if (coincident_pairs > 0) {
         // Rare: particles on top of each other get a fixed pair direction.
-        for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+        for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
           for (uint32_t j = b; j < e; ++j) {
             const float dx = x[j] - xi, dy = y[j] - yi, r = std::sqrt(dx * dx + dy * dy);
             if (r >= coincident || j == i) continue;
@@ -121,7 +123,8 @@ void relaxation_displacements_reference(WorldState& s, float dt) {
         });
       }
       // Scalar in both passes: shared, not compared.
-      add_boundary_displacement(s, i, x, y, pressure, pressure_near, dt2, &dx_sum, &dy_sum);
+      add_boundary_displacement(in, boundary, i, x, y, pressure, pressure_near, dt2, &dx_sum,
+                                &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

@@ -62,6 +62,21 @@ void apply_displacements(Particles& p, PositionCorrections& corrections, ThreadP
   });
 }
 
+void apply_velocity_changes(Particles& p, const VelocityChanges& dv, ThreadPool& pool) {
+  pool.parallel_for(0, p.size(), kGrain, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      p.vx[i] += dv.dvx[i];
+      p.vy[i] += dv.dvy[i];
+    }
+  });
+}
+
+void clear_newborn(Particles& p, ThreadPool& pool) {
+  pool.parallel_for(0, p.size(), 65536, [&](size_t begin, size_t end) {
+    std::fill(p.newborn.begin() + begin, p.newborn.begin() + end, 0);
+  });
+}
+
 namespace {
 
 // The ids of the first eight bad particles, and why they are bad.

@@ -86,11 +86,11 @@ std::string padding_problem(const WorldState& s) {
     const std::vector<float>& values;
     float pad;
   };
-  const Copy copies[] = {{"pad_x", s.pad_x, kPaddingPosition},
-                         {"pad_y", s.pad_y, kPaddingPosition},
-                         {"pad_vx", s.pad_vx, 0.0f},
-                         {"pad_vy", s.pad_vy, 0.0f},
-                         {"pad_mass", s.pad_mass, 1.0f}};
+  const Copy copies[] = {{"padded.x", s.padded.x, kPaddingPosition},
+                         {"padded.y", s.padded.y, kPaddingPosition},
+                         {"padded.vx", s.padded.vx, 0.0f},
+                         {"padded.vy", s.padded.vy, 0.0f},
+                         {"padded.mass", s.padded.mass, 1.0f}};
   for (const Copy& c : copies) {
     if (c.values.size() != s.n() + simd::kLanes) continue;  // not made for these particles
     for (size_t k = s.n(); k < c.values.size(); ++k)

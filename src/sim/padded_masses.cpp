@@ -7,14 +7,15 @@
 
 namespace ooze::detail {
 
-bool fill_padded_masses(WorldState& s) {
-  const size_t n = s.n();
-  const uint16_t* mat = s.p.material.data();
+bool fill_padded_masses(const Particles& p, const std::vector<MaterialConstants>& mc,
+                        ThreadPool& pool, PaddedParticles& padded) {
+  const size_t n = p.size();
+  const uint16_t* mat = p.material.data();
   // In parallel: two passes a substep call this, and on two threads a serial
   // scan of the materials was a measurable share of the substep.
   constexpr size_t kScanGrain = 32768;
   std::vector<uint8_t> chunk_mixed(ThreadPool::chunk_count(0, n, kScanGrain), 0);
-  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+  pool.parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
     bool mixed = false;
     for (size_t i = begin; i < end; ++i)  // no early exit: the compiler vectorises this
       mixed |= mat[i] != mat[0];
@@ -22,19 +23,19 @@ bool fill_padded_masses(WorldState& s) {
   });
   if (std::find(chunk_mixed.begin(), chunk_mixed.end(), 1) == chunk_mixed.end())
     return true;  // the passes' one-material path needs no masses
-  s.pad_mass.resize(n + simd::kLanes);
-  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+  padded.mass.resize(n + simd::kLanes);
+  pool.parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i)
-      s.pad_mass[i] = s.mc[mat[i]].mass;
+      padded.mass[i] = mc[mat[i]].mass;
   });
-  std::fill(s.pad_mass.begin() + n, s.pad_mass.end(), 1.0f);
+  std::fill(padded.mass.begin() + n, padded.mass.end(), 1.0f);
   return false;
 }
 
-std::vector<float> material_masses(const WorldState& s) {
-  std::vector<float> mass(s.nmat());
+std::vector<float> material_masses(const std::vector<MaterialConstants>& mc) {
+  std::vector<float> mass(mc.size());
   for (size_t m = 0; m < mass.size(); ++m)
-    mass[m] = s.mc[m].mass;
+    mass[m] = mc[m].mass;
   return mass;
 }
 

@@ -14,9 +14,7 @@ extern "C" {
 extern const ooze::detail::PairKernels OOZE_KERNEL_TABLE_NAME(OOZE_ISA);
 const ooze::detail::PairKernels OOZE_KERNEL_TABLE_NAME(OOZE_ISA) = {
     OOZE_ISA_NAME,
-    ooze::detail::OOZE_ISA::relax_density,
     ooze::detail::OOZE_ISA::relaxation_displacements,
-    ooze::detail::OOZE_ISA::apply_viscosity,
     ooze::detail::OOZE_ISA::viscosity_impulses,
     ooze::detail::OOZE_ISA::relax_springs,
     ooze::detail::OOZE_ISA::resolve_collisions,

@@ -63,23 +63,25 @@ const PairKernels& pair_kernels() {
   return *active_kernels().load(std::memory_order_relaxed);
 }
 
-void relax_density(WorldState& s, float dt) {
-  pair_kernels().relax_density(s, dt);
+void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                              RelaxationScratch& scratch, PaddedParticles& padded,
+                              ScratchArena& arena, PositionCorrections& out, float dt,
+                              int iteration) {
+  pair_kernels().relaxation_displacements(in, boundary, scratch, padded, arena, out, dt, iteration);
 }
-void relaxation_displacements(WorldState& s, float dt, int iteration) {
-  pair_kernels().relaxation_displacements(s, dt, iteration);
+void viscosity_impulses(const NeighbourPassInputs& in, PaddedParticles& padded, ScratchArena& arena,
+                        VelocityChanges& out, float dt) {
+  pair_kernels().viscosity_impulses(in, padded, arena, out, dt);
 }
-void apply_viscosity(WorldState& s, float dt) {
-  pair_kernels().apply_viscosity(s, dt);
+void relax_springs(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                   Springs& springs, PaddedParticles& padded, ScratchArena& arena,
+                   PositionCorrections& out, float dt) {
+  pair_kernels().relax_springs(in, index_of_id, springs, padded, arena, out, dt);
 }
-void viscosity_impulses(WorldState& s, float dt) {
-  pair_kernels().viscosity_impulses(s, dt);
-}
-void relax_springs(WorldState& s, float dt) {
-  pair_kernels().relax_springs(s, dt);
-}
-void resolve_collisions(WorldState& s, float dt) {
-  pair_kernels().resolve_collisions(s, dt);
+void resolve_collisions(Particles& p, PositionCorrections& corrections,
+                        const WorldSettings& settings, const DerivedConstants& derived,
+                        ThreadPool& pool, float dt) {
+  pair_kernels().resolve_collisions(p, corrections, settings, derived, pool, dt);
 }
 
 }  // namespace ooze::detail

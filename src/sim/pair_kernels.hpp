@@ -11,9 +11,9 @@
 
 #include <vector>
 
-namespace ooze::detail {
+#include "world_state.hpp"
 
-struct WorldState;
+namespace ooze::detail {
 
 // The namespace of this translation unit's copy of the kernels: set by the
 // build for each extra instruction set, isa_base otherwise.
@@ -21,23 +21,37 @@ struct WorldState;
 #define OOZE_ISA isa_base
 #endif
 
+// One copy's entry points, with the signatures of the dispatching functions
+// declared in world_state.hpp.
 struct PairKernels {
   const char* instruction_set;
-  void (*relax_density)(WorldState& s, float dt);
-  void (*relaxation_displacements)(WorldState& s, float dt, int iteration);
-  void (*apply_viscosity)(WorldState& s, float dt);
-  void (*viscosity_impulses)(WorldState& s, float dt);
-  void (*relax_springs)(WorldState& s, float dt);
-  void (*resolve_collisions)(WorldState& s, float dt);
+  void (*relaxation_displacements)(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                                   RelaxationScratch& scratch, PaddedParticles& padded,
+                                   ScratchArena& arena, PositionCorrections& out, float dt,
+                                   int iteration);
+  void (*viscosity_impulses)(const NeighbourPassInputs& in, PaddedParticles& padded,
+                             ScratchArena& arena, VelocityChanges& out, float dt);
+  void (*relax_springs)(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                        Springs& springs, PaddedParticles& padded, ScratchArena& arena,
+                        PositionCorrections& out, float dt);
+  void (*resolve_collisions)(Particles& p, PositionCorrections& corrections,
+                             const WorldSettings& settings, const DerivedConstants& derived,
+                             ThreadPool& pool, float dt);
 };
 
 namespace OOZE_ISA {
-void relax_density(WorldState& s, float dt);
-void relaxation_displacements(WorldState& s, float dt, int iteration);
-void apply_viscosity(WorldState& s, float dt);
-void viscosity_impulses(WorldState& s, float dt);
-void relax_springs(WorldState& s, float dt);
-void resolve_collisions(WorldState& s, float dt);
+void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                              RelaxationScratch& scratch, PaddedParticles& padded,
+                              ScratchArena& arena, PositionCorrections& out, float dt,
+                              int iteration);
+void viscosity_impulses(const NeighbourPassInputs& in, PaddedParticles& padded, ScratchArena& arena,
+                        VelocityChanges& out, float dt);
+void relax_springs(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                   Springs& springs, PaddedParticles& padded, ScratchArena& arena,
+                   PositionCorrections& out, float dt);
+void resolve_collisions(Particles& p, PositionCorrections& corrections,
+                        const WorldSettings& settings, const DerivedConstants& derived,
+                        ThreadPool& pool, float dt);
 }  // namespace OOZE_ISA
 
 // The kernels in use, and every copy this CPU can run, slowest first.

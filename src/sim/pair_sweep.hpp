@@ -140,13 +140,12 @@ __attribute__((always_inline)) inline void scan_range(Pair& pair, uint32_t begin
 // terms is row[k][i] + below[k][i]. Positions are read through the kernel; the
 // arrays it loads eight at a time need simd::kLanes of padding.
 template <int K, class MakePair>
-void sweep_pairs_once(const WorldState& s, const PairSums<K>& sums, MakePair&& make_pair) {
-  const NeighbourGrid& g = s.grid;
-  const size_t n = s.n();
-  if (n == 0) return;
+void sweep_pairs_once(const NeighbourGrid& g, ThreadPool& pool, const PairSums<K>& sums,
+                      MakePair&& make_pair) {
+  if (g.row_begin(g.ny()) == 0) return;  // no particles
   const int nx = g.nx();
   const std::vector<int> cut = row_chunks(g);
-  s.pool->parallel_for(
+  pool.parallel_for(
       0, cut.size() - 1, 1, [&](size_t first_chunk, size_t end_chunk) __attribute__((flatten)) {
         const int first_row = cut[first_chunk], end_row = cut[end_chunk];
         for (int cy = first_row; cy < end_row; ++cy) {

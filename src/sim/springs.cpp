@@ -51,17 +51,17 @@ struct CandidateRanges {
 // nearly every neighbour is linked already, and tested one by one the few new
 // ones cost a branch on every neighbour.
 template <class Fn>
-void for_each_new_partner(const WorldState& s, const float* x, const float* y, uint32_t i,
+void for_each_new_partner(const Particles& p, const float* x, const float* y, uint32_t i,
                           const CandidateRanges& ranges, float h2, const uint32_t* linked,
                           uint32_t window, uint32_t stamp, bool newborn_only, Fn&& fn) {
   using vu16 = uint16_t __attribute__((vector_size(16)));
   using vu8 = uint8_t __attribute__((vector_size(8)));
   const vint own_stamp = simd::splat_int(static_cast<int32_t>(stamp));
   const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]), h2v = simd::splat(h2);
-  const uint32_t* id = s.p.id.data();
-  const uint16_t* material = s.p.material.data();
-  const uint8_t* newborn = s.p.newborn.data();
-  const size_t n = s.n();
+  const uint32_t* id = p.id.data();
+  const uint16_t* material = p.material.data();
+  const uint8_t* newborn = p.newborn.data();
+  const size_t n = p.size();
   const uint32_t id_i = id[i];
   const vint own_id = simd::splat_int(static_cast<int32_t>(id_i));  // ids are below 2^31
   const uint16_t mat_i = material[i];
@@ -112,7 +112,10 @@ struct FarTerm {
 
 // What every row of one pass shares.
 struct SpringPass {
-  WorldState& s;
+  const NeighbourPassInputs& in;
+  const std::vector<uint32_t>& index_of_id;
+  Springs& springs;
+  PositionCorrections& out;
   float dt, h, inv_h, h2, dt2;
   const float* x;  // padded copies of the positions, for eight-wide loads
   const float* y;
@@ -168,14 +171,14 @@ struct SpringBlock {
 
 SpringBlock load_block(const SpringPass& pass, const Springs::Row& row, uint32_t k0, vfloat xi,
                        vfloat yi) {
-  const Particles& p = pass.s.p;
+  const Particles& p = pass.in.p;
   SpringBlock b;
   const vint lane = simd::lane_index(0);
   const vint in_row = lane < simd::splat_int(static_cast<int32_t>(row.count - k0));
   // Rows are padded (Springs::kPadding): plain loads, masked by in_row.
   std::memcpy(&b.partner, row.partner + k0, sizeof b.partner);
   b.partner &= in_row;
-  b.j = simd::gather(pass.s.index_of_id.data(), b.partner, in_row);
+  b.j = simd::gather(pass.index_of_id.data(), b.partner, in_row);
   // A partner that was removed has no index.
   b.present = in_row & (b.j != simd::splat_int(-1));
   b.dx = simd::gather(p.x.data(), b.j, b.present) - xi;
@@ -225,21 +228,18 @@ void spring_halves(const SpringPass& pass, const SpringMaterial& m, uint32_t a,
 }
 
 // The partners' halves, to their accumulators by their rows of cells (below,
-// same, above: segments 0, 1, 2 of spring_acc), eight at once: a row's
+// same, above: segments 0, 1, 2 of acc_x and acc_y), eight at once: a row's
 // partners differ, so no two lanes add to one accumulator. Partners more than
 // a row away go to the chunk's far list.
 void add_partner_halves(SpringPass& pass, size_t chunk, const NearbyRows& rows, vint j, vint kept,
                         vfloat half_x, vfloat half_y) {
-  WorldState& s = pass.s;
   const vint at_or_above = j >= simd::splat_int(static_cast<int32_t>(rows.row_begin));
   const vint above = j >= simd::splat_int(static_cast<int32_t>(rows.row_end));
   const vint near = kept & (j >= simd::splat_int(static_cast<int32_t>(rows.below_begin))) &
                     (j < simd::splat_int(static_cast<int32_t>(rows.above_end)));
   const vint slot = j + (at_or_above & pass.segment) + (above & pass.segment);
-  simd::scatter(s.spring_acc_x.data(), slot, near,
-                simd::gather(s.spring_acc_x.data(), slot, near) + half_x);
-  simd::scatter(s.spring_acc_y.data(), slot, near,
-                simd::gather(s.spring_acc_y.data(), slot, near) + half_y);
+  simd::scatter(pass.acc_x[0], slot, near, simd::gather(pass.acc_x[0], slot, near) + half_x);
+  simd::scatter(pass.acc_y[0], slot, near, simd::gather(pass.acc_y[0], slot, near) + half_y);
   for (uint32_t far_bits = simd::mask_bits(kept & ~near); far_bits; far_bits &= far_bits - 1) {
     const int l = __builtin_ctz(far_bits);
     pass.far[chunk].push_back({static_cast<uint32_t>(j[l]), half_x[l], half_y[l]});
@@ -261,11 +261,11 @@ void mark_linked(LinkMarks& marks, vint j, vint present, uint32_t stamp) {
 // out in order. Returns how many were kept.
 uint32_t relax_existing_springs(SpringPass& pass, LinkMarks& marks, size_t chunk, uint32_t i,
                                 int cy, const Springs::Writer::Slot& out) {
-  const Particles& p = pass.s.p;
+  const Particles& p = pass.in.p;
   const uint32_t a = p.id[i];
-  const SpringMaterial m(pass.s.mc[p.material[i]]);
-  const NearbyRows rows(pass.s.grid, cy);
-  const Springs::Row row = pass.s.springs.row(a);
+  const SpringMaterial m(pass.in.derived.mc[p.material[i]]);
+  const NearbyRows rows(pass.in.grid, cy);
+  const Springs::Row row = pass.springs.row(a);
   uint32_t out_count = 0;
   const vfloat xi = simd::splat(p.x[i]), yi = simd::splat(p.y[i]);
   vfloat own_x = simd::splat(0.0f), own_y = simd::splat(0.0f);
@@ -294,19 +294,19 @@ uint32_t relax_existing_springs(SpringPass& pass, LinkMarks& marks, size_t chunk
 // removed. L = r: a new spring moves nothing this substep.
 void rewrite_row(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks, size_t chunk,
                  uint32_t i, int cy, const CandidateRanges& ranges, uint32_t candidates) {
-  const Particles& p = pass.s.p;
+  const Particles& p = pass.in.p;
   const uint32_t a = p.id[i];
-  const MaterialConstants& m = pass.s.mc[p.material[i]];
+  const MaterialConstants& m = pass.in.derived.mc[p.material[i]];
   if (m.springs == SpringMode::kNone) {
     writer.release_old_row(a);  // a material whose springs were switched off
     writer.close_row(a, 0);
     return;
   }
-  const Springs::Writer::Slot out = writer.open_row(pass.s.springs.row(a).count + candidates);
+  const Springs::Writer::Slot out = writer.open_row(pass.springs.row(a).count + candidates);
   uint32_t out_count = relax_existing_springs(pass, marks, chunk, i, cy, out);
   const bool newborn_only = m.springs != SpringMode::kPlastic && !p.newborn[i];
-  for_each_new_partner(pass.s, pass.x, pass.y, i, ranges, pass.h2, marks.linked.data(),
-                       marks.window, i + 1, newborn_only, [&](uint32_t j, float r2) {
+  for_each_new_partner(p, pass.x, pass.y, i, ranges, pass.h2, marks.linked.data(), marks.window,
+                       i + 1, newborn_only, [&](uint32_t j, float r2) {
                          out.partner[out_count] = p.id[j];
                          out.rest[out_count++] = std::sqrt(r2);
                        });
@@ -318,7 +318,7 @@ void rewrite_row(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks, si
 // Rewrites the rows of the particles in chunk c's rows of cells.
 void rewrite_chunk(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks,
                    const std::vector<int>& cut, size_t c) {
-  const NeighbourGrid& g = pass.s.grid;
+  const NeighbourGrid& g = pass.in.grid;
   marks.window = g.row_begin(std::max(cut[c] - 1, 0));
   marks.linked.assign(g.row_begin(cut[c + 1] + 1) - marks.window + simd::kLanes,
                       0);  // + eight-wide loads
@@ -339,7 +339,7 @@ void rewrite_chunk(SpringPass& pass, Springs::Writer& writer, LinkMarks& marks,
 }
 
 void clear_accumulators(SpringPass& pass, size_t n) {
-  pass.s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+  pass.in.pool.parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (int k = 0; k < 3; ++k) {
       std::fill(pass.acc_x[k] + begin, pass.acc_x[k] + end, 0.0f);
       std::fill(pass.acc_y[k] + begin, pass.acc_y[k] + end, 0.0f);
@@ -349,58 +349,64 @@ void clear_accumulators(SpringPass& pass, size_t n) {
 
 // disp = the three accumulators, then the far terms in order.
 void combine_displacements(SpringPass& pass, size_t n) {
-  WorldState& s = pass.s;
-  s.threads_pool().parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
+  PositionCorrections& out = pass.out;
+  pass.in.pool.parallel_for(0, n, 8 * kBlock, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      s.corrections.disp_x[i] = pass.acc_x[1][i] + (pass.acc_x[0][i] + pass.acc_x[2][i]);
-      s.corrections.disp_y[i] = pass.acc_y[1][i] + (pass.acc_y[0][i] + pass.acc_y[2][i]);
+      out.disp_x[i] = pass.acc_x[1][i] + (pass.acc_x[0][i] + pass.acc_x[2][i]);
+      out.disp_y[i] = pass.acc_y[1][i] + (pass.acc_y[0][i] + pass.acc_y[2][i]);
     }
   });
   for (const std::vector<FarTerm>& terms : pass.far)
     for (const FarTerm& term : terms) {
-      s.corrections.disp_x[term.j] += term.x;
-      s.corrections.disp_y[term.j] += term.y;
+      out.disp_x[term.j] += term.x;
+      out.disp_y[term.j] += term.y;
     }
 }
 
-SpringPass start_pass(WorldState& s, float dt, size_t chunks) {
-  const size_t n = s.n();
-  padded_copies(s.threads_pool(),
-                {{&s.p.x, &s.pad_x, kPaddingPosition}, {&s.p.y, &s.pad_y, kPaddingPosition}});
-  s.corrections.disp_x.resize(n);
-  s.corrections.disp_y.resize(n);
-  s.spring_acc_x.resize(3 * n);
-  s.spring_acc_y.resize(3 * n);
-  const float h = s.settings.h;
-  float* ax = s.spring_acc_x.data();
-  float* ay = s.spring_acc_y.data();
-  return {s,
+// The pass's padded positions and accumulators (acc_x and acc_y: 3n each,
+// borrowed by the caller), and its displacements sized.
+SpringPass start_pass(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                      Springs& springs, PaddedParticles& padded, PositionCorrections& out,
+                      float* acc_x, float* acc_y, float dt, size_t chunks) {
+  const size_t n = in.n();
+  padded_copies(in.pool,
+                {{&in.p.x, &padded.x, kPaddingPosition}, {&in.p.y, &padded.y, kPaddingPosition}});
+  out.disp_x.resize(n);
+  out.disp_y.resize(n);
+  const float h = in.settings.h;
+  return {in,
+          index_of_id,
+          springs,
+          out,
           dt,
           h,
           1.0f / h,
           h * h,
           dt * dt,
-          s.pad_x.data(),
-          s.pad_y.data(),
-          {ax, ax + n, ax + 2 * n},
-          {ay, ay + n, ay + 2 * n},
+          padded.x.data(),
+          padded.y.data(),
+          {acc_x, acc_x + n, acc_x + 2 * n},
+          {acc_y, acc_y + n, acc_y + 2 * n},
           simd::splat_int(static_cast<int32_t>(n)),
           std::vector<std::vector<FarTerm>>(chunks)};
 }
 
 }  // namespace
 
-void relax_springs(WorldState& s, float dt) {
-  const size_t n = s.n();
-  s.springs.extend(s.next_id);
-  const std::vector<int> cut = row_chunks(s.grid);
+void relax_springs(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                   Springs& springs, PaddedParticles& padded, ScratchArena& arena,
+                   PositionCorrections& out, float dt) {
+  const size_t n = in.n();
+  const std::vector<int> cut = row_chunks(in.grid);
   const size_t chunks = cut.size() - 1;
-  SpringPass pass = start_pass(s, dt, chunks);
+  ScratchArena::Lease accumulators(arena, 2, 3 * n);
+  SpringPass pass = start_pass(in, index_of_id, springs, padded, out, accumulators[0],
+                               accumulators[1], dt, chunks);
   clear_accumulators(pass, n);
   std::vector<size_t> chunk_total(chunks, 0);
-  s.threads_pool().parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
+  in.pool.parallel_for(0, chunks, 1, [&](size_t first_chunk, size_t end_chunk) {
     LinkMarks marks;
-    Springs::Writer writer(s.springs);
+    Springs::Writer writer(springs);
     for (size_t c = first_chunk; c < end_chunk; ++c) {
       const size_t written_before = writer.written();
       rewrite_chunk(pass, writer, marks, cut, c);
@@ -410,12 +416,8 @@ void relax_springs(WorldState& s, float dt) {
   size_t total = 0;
   for (size_t t : chunk_total)
     total += t;
-  s.springs.end_pass(total);
-  s.threads_pool().parallel_for(0, n, 65536, [&](size_t begin, size_t end) {
-    std::fill(s.p.newborn.begin() + begin, s.p.newborn.begin() + end, 0);
-  });
+  springs.end_pass(total);
   combine_displacements(pass, n);
-  apply_displacements(s.p, s.corrections, s.threads_pool());
 }
 
 }  // namespace OOZE_ISA

@@ -37,24 +37,25 @@ bool adjust_rest_length(const MaterialConstants& m, float dt, float h, float r, 
 
 }  // namespace
 
-void relax_springs_reference(WorldState& s, float dt) {
-  const size_t n = s.n();
-  const float h = s.settings.h, h2 = h * h, dt2 = dt * dt, coincident = kCoincidentFraction * h;
-  const Particles& p = s.p;
-  s.springs.extend(s.next_id);
-  const size_t ids = s.springs.ids();
+void relax_springs_reference(const NeighbourPassInputs& in,
+                             const std::vector<uint32_t>& index_of_id, Springs& springs,
+                             PositionCorrections& out, float dt) {
+  const size_t n = in.n();
+  const float h = in.settings.h, h2 = h * h, dt2 = dt * dt, coincident = kCoincidentFraction * h;
+  const Particles& p = in.p;
+  const size_t ids = springs.ids();
   std::vector<std::vector<uint32_t>> partners(ids);
   std::vector<std::vector<float>> rests(ids);
-  s.corrections.disp_x.assign(n, 0.0f);
-  s.corrections.disp_y.assign(n, 0.0f);
+  out.disp_x.assign(n, 0.0f);
+  out.disp_y.assign(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
     const uint32_t a = p.id[i];
-    const MaterialConstants& m = s.mc[p.material[i]];
+    const MaterialConstants& m = in.derived.mc[p.material[i]];
     if (m.springs == SpringMode::kNone) continue;
-    const Springs::Row row = s.springs.row(a);
+    const Springs::Row row = springs.row(a);
     std::vector<uint32_t> linked;  // the partners present at the start
     for (uint32_t k = 0; k < row.count; ++k) {
-      const uint32_t j = s.index_of_id[row.partner[k]];
+      const uint32_t j = index_of_id[row.partner[k]];
       if (j == kNoIndex) continue;  // the partner was removed
       linked.push_back(row.partner[k]);
       const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -64,15 +65,15 @@ void relax_springs_reference(WorldState& s, float dt) {
       Vec2 u{dx / std::max(r, coincident), dy / std::max(r, coincident)};
       if (r <= coincident) u = coincident_direction(a, row.partner[k]);
       const float d = dt2 * m.k_spring * (1.0f - rest / h) * (rest - r);  // Alg. 3 line 2
-      s.corrections.disp_x[i] -= 0.5f * d * u.x;                          // line 3
-      s.corrections.disp_y[i] -= 0.5f * d * u.y;
-      s.corrections.disp_x[j] += 0.5f * d * u.x;
-      s.corrections.disp_y[j] += 0.5f * d * u.y;
+      out.disp_x[i] -= 0.5f * d * u.x;                                    // line 3
+      out.disp_y[i] -= 0.5f * d * u.y;
+      out.disp_x[j] += 0.5f * d * u.x;
+      out.disp_y[j] += 0.5f * d * u.y;
       partners[a].push_back(row.partner[k]);
       rests[a].push_back(rest);
     }
     const bool newborn_only = m.springs != SpringMode::kPlastic && !p.newborn[i];
-    for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+    for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
       for (uint32_t j = b; j < e; ++j) {
         const float dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], r2 = dx * dx + dy * dy;
         if (j == i || r2 >= h2 || p.id[j] <= a || p.material[j] != p.material[i]) continue;
@@ -89,9 +90,7 @@ void relax_springs_reference(WorldState& s, float dt) {
     flat.partner.insert(flat.partner.end(), partners[a].begin(), partners[a].end());
     flat.rest.insert(flat.rest.end(), rests[a].begin(), rests[a].end());
   }
-  s.springs.assign(flat);
-  std::fill(s.p.newborn.begin(), s.p.newborn.end(), 0);
-  apply_displacements(s.p, s.corrections, s.threads_pool());
+  springs.assign(flat);
 }
 
 }  // namespace ooze::detail

@@ -397,7 +397,7 @@ std::string read_payload(std::istream& in, uint64_t size) {
 void World::save(std::ostream& out) const {
   Writer w;
   detail::WorldState& s = *state_;
-  detail::extend_spring_rows(s);  // rows for particles added since the last substep
+  detail::extend_spring_rows(s, s.any_springs);  // rows for particles added since the last substep
   detail::Springs::Flat springs = s.springs.flatten();
   serialize(w, s, springs);
   const std::string& payload = w.data();
@@ -463,7 +463,7 @@ World World::load(std::istream& in) {
   check_memory(s);
   s.springs.assign(springs);
   detail::rebuild_derived(s);
-  detail::extend_spring_rows(s);
+  detail::extend_spring_rows(s, s.any_springs);
   detail::rebuild_id_index(s);
   world.set_threads(0);
   return world;

@@ -33,11 +33,25 @@ bool bodies_present(const WorldState& s) {
   return !s.bodies.empty();
 }
 
+// Double density relaxation: each iteration's displacements, then the body
+// boundary's reaction on the bodies (RelaxationPolicy, MODEL.md section 9).
+void relax_density(WorldState& s, float dt) {
+  const NeighbourPassInputs in = neighbour_pass_inputs(s);
+  BodyEngine* engine = s.bodies.empty() ? nullptr : s.engine.get();
+  for (int iteration = 0; iteration < s.settings.relaxation.iterations; ++iteration) {
+    find_body_boundaries(in, engine, s.body_boundary);
+    relaxation_displacements(in, s.body_boundary, s.relaxation, s.padded, s.arena, s.corrections,
+                             dt, iteration);
+    apply_displacements(s.p, s.corrections, s.threads_pool());
+    if (engine) apply_boundary_reactions(s.p, s, s.body_boundary, s.bodies, *engine, dt);
+  }
+}
+
 const SubstepStage kStages[] = {
     // Sources emit; drains, lifetimes and the cap remove.
     {"emit", always,
      [](const SubstepContext& c) {
-       emit_and_remove(c.s, c.dt);
+       emit_and_remove(c.s, c.s.any_springs, c.s, c.s.messages, c.dt);
        return true;
      }},
     // Counting sort by cell: the neighbour search of section 7.1.
@@ -56,7 +70,8 @@ const SubstepStage kStages[] = {
     // Viscosity impulses (Alg. 5).
     {"viscosity", viscosity_needed,
      [](const SubstepContext& c) {
-       apply_viscosity(c.s, c.dt);
+       viscosity_impulses(neighbour_pass_inputs(c.s), c.s.padded, c.s.arena, c.s.viscosity, c.dt);
+       apply_velocity_changes(c.s.p, c.s.viscosity, c.s.threads_pool());
        return true;
      }},
     // x_prev = x; x += dt v (Alg. 1 lines 8-10).
@@ -68,7 +83,10 @@ const SubstepStage kStages[] = {
     // Spring adjustment and plasticity (Alg. 4), then displacements (Alg. 3).
     {"springs", springs_needed,
      [](const SubstepContext& c) {
-       relax_springs(c.s, c.dt);
+       relax_springs(neighbour_pass_inputs(c.s), c.s.index_of_id, c.s.springs, c.s.padded,
+                     c.s.arena, c.s.corrections, c.dt);
+       clear_newborn(c.s.p, c.s.threads_pool());
+       apply_displacements(c.s.p, c.s.corrections, c.s.threads_pool());
        return true;
      }},
     // Double density relaxation (Alg. 2).
@@ -80,13 +98,14 @@ const SubstepStage kStages[] = {
     // Rigid bodies (Alg. 6).
     {"bodies", bodies_present,
      [](const SubstepContext& c) {
-       couple_bodies(c.s, c.dt);
+       couple_bodies(c.s.p, c.s.corrections, neighbour_pass_inputs(c.s), c.s.bodies, c.s.body_grab,
+                     *c.s.engine, c.dt);
        return true;
      }},
     // Walls and static obstacles, friction, stickiness (section 6).
     {"collisions", always,
      [](const SubstepContext& c) {
-       resolve_collisions(c.s, c.dt);
+       resolve_collisions(c.s.p, c.s.corrections, c.s.settings, c.s, c.s.threads_pool(), c.dt);
        return true;
      }},
     // v = (x - x_prev) / dt (Alg. 1 line 20) and the health scan.

@@ -52,27 +52,27 @@ vfloat gather_pair(const float* table, size_t row, const uint16_t* mat, uint32_t
 }
 }  // namespace
 
-void viscosity_impulses(WorldState& s, float dt) {
-  const size_t n = s.n();
-  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
-  const size_t nm = s.nmat();
+void viscosity_impulses(const NeighbourPassInputs& in, PaddedParticles& padded, ScratchArena& arena,
+                        VelocityChanges& out, float dt) {
+  const size_t n = in.n();
+  const float h = in.settings.h, inv_h = 1.0f / h, h2 = h * h;
+  const size_t nm = in.nmat();
   // Positions padded far away: a padded lane is never within h.
-  padded_copies(s.threads_pool(), {{&s.p.x, &s.pad_x, kPaddingPosition},
-                                   {&s.p.y, &s.pad_y, kPaddingPosition},
-                                   {&s.p.vx, &s.pad_vx, 0.0f},
-                                   {&s.p.vy, &s.pad_vy, 0.0f}});
-  const float* x = s.pad_x.data();
-  const float* y = s.pad_y.data();
-  const float* vx = s.pad_vx.data();
-  const float* vy = s.pad_vy.data();
-  const uint16_t* mat = s.p.material.data();
-  const float* pair_sigma = s.pair_sigma.data();
-  const float* pair_beta = s.pair_beta.data();
-  const std::vector<float> mass = material_masses(s);
+  padded_copies(in.pool, {{&in.p.x, &padded.x, kPaddingPosition},
+                          {&in.p.y, &padded.y, kPaddingPosition},
+                          {&in.p.vx, &padded.vx, 0.0f},
+                          {&in.p.vy, &padded.vy, 0.0f}});
+  const float* x = padded.x.data();
+  const float* y = padded.y.data();
+  const float* vx = padded.vx.data();
+  const float* vy = padded.vy.data();
+  const uint16_t* mat = in.p.material.data();
+  const float* pair_sigma = in.derived.pair_sigma.data();
+  const float* pair_beta = in.derived.pair_beta.data();
+  const std::vector<float> mass = material_masses(in.derived.mc);
 
-  s.dvx.resize(n);
-  s.dvy.resize(n);
-  float* damping = s.damping.data();
+  out.dvx.resize(n);
+  out.dvy.resize(n);
 
   // Can any particle's damping reach 1? u <= 2 v_max for every pair.
   // Only the materials present count.
@@ -81,7 +81,7 @@ void viscosity_impulses(WorldState& s, float dt) {
   const size_t scan_chunks = ThreadPool::chunk_count(0, n, kScanGrain);
   std::vector<float> chunk_v2(scan_chunks, 0.0f);
   std::vector<char> chunk_present(scan_chunks * nm, 0);
-  s.threads_pool().parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
+  in.pool.parallel_for(0, n, kScanGrain, [&](size_t begin, size_t end) {
     const size_t c = begin / kScanGrain;
     float m = 0;
     for (size_t i = begin; i < end; ++i)
@@ -97,10 +97,10 @@ void viscosity_impulses(WorldState& s, float dt) {
     for (size_t m = 0; m < nm; ++m)
       present[m] |= chunk_present[c * nm + m];
   }
-  const bool may_overshoot = viscosity_may_overshoot(s, dt, v2, present);
+  const bool may_overshoot = viscosity_may_overshoot(in, dt, v2, present);
 
-  const bool one_material = fill_padded_masses(s);
-  const float* pmass = s.pad_mass.data();
+  const bool one_material = fill_padded_masses(in.p, in.derived.mc, in.pool, padded);
+  const float* pmass = padded.mass.data();
   const vfloat zero = simd::splat(0.0f), one = simd::splat(1.0f);
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), dtv = simd::splat(dt);
   const vfloat half_dtv = simd::splat(0.5f * dt);
@@ -124,14 +124,16 @@ void viscosity_impulses(WorldState& s, float dt) {
 
   // Pass 1: the damping factor F_i of each particle, each pair once: the two
   // particles of a pair get dt (1 - q)(sigma + beta u) times the other's mass share.
+  // Padded: pass 2 loads it eight at a time. Only borrowed when needed.
+  ScratchArena::Lease damping_lease(arena, may_overshoot ? 1 : 0, n + simd::kLanes);
+  float* damping = may_overshoot ? damping_lease[0] : nullptr;
   if (may_overshoot) {
-    s.damping.assign(n + simd::kLanes, 0.0f);  // padded: pass 2 loads it eight at a time
-    damping = s.damping.data();
-    ScratchArena::Lease damping_below(s.arena, 1, n);  // the sweep's sums from the row below
+    std::fill(damping, damping + n + simd::kLanes, 0.0f);
+    ScratchArena::Lease damping_below(arena, 1, n);  // the sweep's sums from the row below
     float* factor_below = damping_below[0];
     const PairSums<1> factors{{damping}, {factor_below}};
     with_flag(one_material, [&](auto one_material_flag) {
-      sweep_pairs_once<1>(s, factors, [&](uint32_t i) {
+      sweep_pairs_once<1>(in.grid, in.pool, factors, [&](uint32_t i) {
         const size_t mi = mat[i];
         const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
                      vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
@@ -150,7 +152,7 @@ void viscosity_impulses(WorldState& s, float dt) {
         };
       });
     });
-    s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
+    in.pool.parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i)
         damping[i] = 1.0f / std::max(1.0f, damping[i] + factor_below[i]);  // now 1 / max(1, F_i)
     });
@@ -158,15 +160,15 @@ void viscosity_impulses(WorldState& s, float dt) {
 
   // Pass 2: the (scaled) impulses, each pair once: -I m_j / (m_i + m_j) to i and
   // +I m_i / (m_i + m_j) to j along the unit vector from i to j.
-  ScratchArena::Lease impulse_below(s.arena, 2, n);
+  ScratchArena::Lease impulse_below(arena, 2, n);
   float* dvx_below = impulse_below[0];
   float* dvy_below = impulse_below[1];
-  const PairSums<2> impulses{{s.dvx.data(), s.dvy.data()}, {dvx_below, dvy_below}};
+  const PairSums<2> impulses{{out.dvx.data(), out.dvy.data()}, {dvx_below, dvy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     with_flag(may_overshoot, [&](auto may_overshoot_flag) {
       constexpr bool kOneMaterial = decltype(one_material_flag)::value;
       constexpr bool kMayOvershoot = decltype(may_overshoot_flag)::value;
-      sweep_pairs_once<2>(s, impulses, [&](uint32_t i) {
+      sweep_pairs_once<2>(in.grid, in.pool, impulses, [&](uint32_t i) {
         const size_t mi = mat[i];
         const vfloat mass_i = simd::splat(mass[mi]), xi = simd::splat(x[i]), yi = simd::splat(y[i]),
                      vxi = simd::splat(vx[i]), vyi = simd::splat(vy[i]);
@@ -206,23 +208,12 @@ void viscosity_impulses(WorldState& s, float dt) {
       });
     });
   });
-  s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
+  float* dvx = out.dvx.data();
+  float* dvy = out.dvy.data();
+  in.pool.parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      s.dvx[i] += dvx_below[i];
-      s.dvy[i] += dvy_below[i];
-    }
-  });
-}
-
-void apply_viscosity(WorldState& s, float dt) {
-  OOZE_ISA::viscosity_impulses(s, dt);
-  const size_t n = s.n();
-  float* wvx = s.p.vx.data();
-  float* wvy = s.p.vy.data();
-  s.threads_pool().parallel_for(0, n, 8 * kGrain, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      wvx[i] += s.dvx[i];
-      wvy[i] += s.dvy[i];
+      dvx[i] += dvx_below[i];
+      dvy[i] += dvy_below[i];
     }
   });
 }

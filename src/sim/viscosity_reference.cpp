@@ -37,22 +37,21 @@ namespace {
 constexpr size_t kGrain = 1024;
 }  // namespace
 
-void viscosity_impulses_reference(WorldState& s, float dt) {
-  const size_t n = s.n();
-  const float h = s.settings.h, inv_h = 1.0f / h, h2 = h * h;
-  const size_t nm = s.nmat();
-  const float* x = s.p.x.data();
-  const float* y = s.p.y.data();
-  const float* vx = s.p.vx.data();
-  const float* vy = s.p.vy.data();
-  const uint16_t* mat = s.p.material.data();
-  const float* pair_sigma = s.pair_sigma.data();
-  const float* pair_beta = s.pair_beta.data();
-  const std::vector<float> mass = material_masses(s);
-  s.damping.resize(n);
-  s.dvx.resize(n);
-  s.dvy.resize(n);
-  float* damping = s.damping.data();
+void viscosity_impulses_reference(const NeighbourPassInputs& in, VelocityChanges& out, float dt) {
+  const size_t n = in.n();
+  const float h = in.settings.h, inv_h = 1.0f / h, h2 = h * h;
+  const size_t nm = in.nmat();
+  const float* x = in.p.x.data();
+  const float* y = in.p.y.data();
+  const float* vx = in.p.vx.data();
+  const float* vy = in.p.vy.data();
+  const uint16_t* mat = in.p.material.data();
+  const float* pair_sigma = in.derived.pair_sigma.data();
+  const float* pair_beta = in.derived.pair_beta.data();
+  const std::vector<float> mass = material_masses(in.derived.mc);
+  std::vector<float> damping(n);
+  out.dvx.resize(n);
+  out.dvy.resize(n);
 
   // Can any particle's damping reach 1? u <= 2 v_max for every pair.
   // Only the materials present count.
@@ -62,16 +61,16 @@ void viscosity_impulses_reference(WorldState& s, float dt) {
     v2 = std::max(v2, vx[i] * vx[i] + vy[i] * vy[i]);
     present[mat[i]] = 1;
   }
-  const bool may_overshoot = viscosity_may_overshoot(s, dt, v2, present);
+  const bool may_overshoot = viscosity_may_overshoot(in, dt, v2, present);
 
   // Pass 1: the damping factor F_i of each particle.
   if (may_overshoot) {
-    s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+    in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         const size_t mi = mat[i];
         const float mass_i = mass[mi], xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
         float f = 0;
-        for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+        for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
           for (uint32_t j = b; j < e; ++j) {
             const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
             const float r = std::sqrt(r2);
@@ -90,13 +89,13 @@ void viscosity_impulses_reference(WorldState& s, float dt) {
   }
 
   // Pass 2: gather the (scaled) impulses.
-  s.threads_pool().parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
+  in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
       const float mass_i = mass[mi], xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
       const float damping_i = may_overshoot ? damping[i] : 0.0f;
       float dvxi = 0, dvyi = 0;
-      for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+      for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
         for (uint32_t j = b; j < e; ++j) {
           const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
           const float r = std::max(std::sqrt(r2), 1e-12f);
@@ -117,8 +116,8 @@ void viscosity_impulses_reference(WorldState& s, float dt) {
           dvyi -= share * ny;
         }
       });
-      s.dvx[i] = dvxi;
-      s.dvy[i] = dvyi;
+      out.dvx[i] = dvxi;
+      out.dvy[i] = dvyi;
     }
   });
 }

@@ -53,11 +53,12 @@ struct Mirrors {
 // Calls fn(j, dx, dy, r2) for each image j' within h of particle i, dx, dy
 // from i to j'.
 template <class Fn>
-void for_each_image(const WorldState& s, size_t i, const float* x, const float* y, Fn&& fn) {
-  const Mirrors m(s.settings, x[i], y[i]);
+void for_each_image(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
+                    Fn&& fn) {
+  const Mirrors m(in.settings, x[i], y[i]);
   if (m.count == 0) return;
-  const float h2 = s.settings.h * s.settings.h;
-  for_each_candidate_range(s, i, [&](uint32_t b, uint32_t e) {
+  const float h2 = in.settings.h * in.settings.h;
+  for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
     for (uint32_t j = b; j < e; ++j)
       for (int k = 0; k < m.count; ++k) {
         const float dx = m.sx[k] * x[j] + m.ox[k] - x[i], dy = m.sy[k] * y[j] + m.oy[k] - y[i];
@@ -73,30 +74,31 @@ bool near_a_wall(const WorldSettings& set, float x, float y) {
   return near_either_wall(x, set.width, set.h) || near_either_wall(y, set.height, set.h);
 }
 
-void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
-                     float* rho_near) {
-  const float inv_h = 1.0f / s.settings.h;
-  for_each_image(s, i, x, y, [&](uint32_t, float, float, float r2) {
+void add_wall_images(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
+                     float* rho, float* rho_near) {
+  const float inv_h = 1.0f / in.settings.h;
+  for_each_image(in, i, x, y, [&](uint32_t, float, float, float r2) {
     const float a = 1.0f - std::sqrt(r2) * inv_h;  // 1 - q
     *rho += a * a;                                 // Alg. 2 line 8
     *rho_near += a * a * a;                        // line 9
   });
 }
 
-Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
+Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
                      const float* pressure, const float* pressure_near, float dt2) {
-  const float inv_h = 1.0f / s.settings.h;
-  const size_t mi = s.p.material[i];
-  const float mass_i = s.mc[mi].mass;
+  const float inv_h = 1.0f / in.settings.h;
+  const std::vector<MaterialConstants>& mc = in.derived.mc;
+  const size_t mi = in.p.material[i];
+  const float mass_i = mc[mi].mass;
   Vec2 push{0, 0};
-  for_each_image(s, i, x, y, [&](uint32_t j, float dx, float dy, float r2) {
-    const size_t mj = s.p.material[j];
+  for_each_image(in, i, x, y, [&](uint32_t j, float dx, float dy, float r2) {
+    const size_t mj = in.p.material[j];
     const float r = std::sqrt(r2), a = 1.0f - r * inv_h;
     // Alg. 2 line 18 for the pair (i, j'), with j's pressures
     float d =
         dt2 * ((pressure[i] + pressure[j]) * a + (pressure_near[i] + pressure_near[j]) * a * a);
     if (d <= 0) return;  // images push only: a wall holds fluid by its stickiness (6.2)
-    const float share = d * s.mc[mj].mass / (mass_i + s.mc[mj].mass);  // lines 19-20, mass-aware
+    const float share = d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20, mass-aware
     push.x -= share * dx / r;
     push.y -= share * dy / r;
   });

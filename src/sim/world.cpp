@@ -155,12 +155,12 @@ void rebuild_derived(WorldState& s) {
   s.body_shapes.clear();
   for (const BodyState& b : s.bodies)
     s.body_shapes.emplace_back(b.def, r_c);
-  build_boundary_table(s);
+  build_boundary_table(s.settings, s.boundary_table);
   s.grid.configure(set.width, set.height, h);
 }
 
-float lattice_sum_linear(const WorldState& s) {
-  const float h = s.settings.h, sp = s.settings.spacing;
+float lattice_sum_linear(const WorldSettings& set) {
+  const float h = set.h, sp = set.spacing;
   const int reach = static_cast<int>(std::ceil(h / sp));
   float sum = 0;
   for (int j = -reach; j <= reach; ++j)
@@ -171,23 +171,23 @@ float lattice_sum_linear(const WorldState& s) {
   return sum;
 }
 
-void extend_spring_rows(WorldState& s) {
+void extend_spring_rows(DynamicState& state, bool any_springs) {
   // Per-id rows only where a material has springs (a world of water pays nothing).
-  if (s.any_springs) s.springs.extend(s.next_id);
+  if (any_springs) state.springs.extend(state.next_id);
 }
 
-void remove_particles(WorldState& s, const std::vector<uint8_t>& keep) {
+void remove_particles(DynamicState& state, const std::vector<uint8_t>& keep) {
   // A removed particle's own row goes now; springs that other rows hold to it
   // go at the next adjustment, which finds no index for it.
-  for (size_t i = 0; i < s.n(); ++i)
-    if (!keep[i]) s.springs.remove_row(s.p.id[i]);
-  s.p.compact(keep);
+  for (size_t i = 0; i < state.p.size(); ++i)
+    if (!keep[i]) state.springs.remove_row(state.p.id[i]);
+  state.p.compact(keep);
 }
 
 size_t remove_particles_inside_body(WorldState& s, size_t k) {
   const BodyState& b = s.bodies[k];
   const BodyShape& shape = s.body_shapes[k];
-  s.keep.assign(s.n(), 1);
+  std::vector<uint8_t> keep(s.n(), 1);
   size_t removed = 0;
   for (size_t i = 0; i < s.n(); ++i) {
     Vec2 n;
@@ -196,11 +196,11 @@ size_t remove_particles_inside_body(WorldState& s, size_t k) {
     // body sits at r_c from its surface, give or take rounding; only those
     // nearer than r_c / 2 are in its way (a saved scene reloads whole).
     if (shape.distance(local, &n) < -0.5f * s.collision_radius) {
-      s.keep[i] = 0;
+      keep[i] = 0;
       ++removed;
     }
   }
-  if (removed > 0) remove_particles(s, s.keep);
+  if (removed > 0) remove_particles(s, keep);
   return removed;
 }
 
@@ -249,7 +249,7 @@ void compact_ids(WorldState& s) {
     }
   }
   s.springs.assign(rows);
-  extend_spring_rows(s);
+  extend_spring_rows(s, s.any_springs);
 }
 
 std::vector<int> material_indices_in_use(const WorldState& s) {
@@ -279,7 +279,7 @@ void rebuild_id_index(WorldState& s) {
 // substep (see the top of this file).
 void sort_by_cell(WorldState& s) {
   const size_t n = s.n();
-  extend_spring_rows(s);
+  extend_spring_rows(s, s.any_springs);
   s.grid.sort(s.p.x.data(), s.p.y.data(), n, s.order, s.pool.get());
   s.p.permute(s.order, s.scratch, s.pool.get());  // springs are kept by id: nothing to move
   rebuild_id_index(s);
@@ -435,7 +435,7 @@ World::World(const WorldConfig& config) : World() {
                   std::numeric_limits<float>::infinity());
   s.springs = {};
   detail::rebuild_derived(s);
-  detail::extend_spring_rows(s);
+  detail::extend_spring_rows(s, s.any_springs);
   // A body displaces the fluid it is placed in.
   for (size_t k = 0; k < s.bodies.size(); ++k)
     detail::remove_particles_inside_body(s, k);
@@ -707,17 +707,17 @@ size_t World::add_particles(const std::vector<ParticleInit>& particles) {
 
 size_t World::remove_particles_in_circle(Vec2 center, float radius) {
   WorldState& s = *state_;
-  s.keep.assign(s.n(), 1);
+  std::vector<uint8_t> keep(s.n(), 1);
   size_t removed = 0;
   for (size_t i = 0; i < s.n(); ++i) {
     const float dx = s.p.x[i] - center.x, dy = s.p.y[i] - center.y;
     if (dx * dx + dy * dy <= radius * radius) {
-      s.keep[i] = 0;
+      keep[i] = 0;
       ++removed;
     }
   }
   if (removed == 0) return 0;
-  detail::remove_particles(s, s.keep);
+  detail::remove_particles(s, keep);
   detail::rebuild_id_index(s);
   return removed;
 }

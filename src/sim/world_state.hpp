@@ -190,32 +190,50 @@ struct PositionCorrections {
   std::vector<float> disp_x, disp_y, corr_x, corr_y;
 };
 
-// The passes' own working arrays, rebuilt every substep.
+// The velocity changes of the viscosity pass, not yet applied.
+struct VelocityChanges {
+  std::vector<float> dvx, dvy;
+};
+
+// Copies of the particles' arrays with simd::kLanes of padding, for the
+// eight-wide loads of the neighbour loops (padded_copies). Each pass that
+// loads them fills the ones it reads.
+struct PaddedParticles {
+  std::vector<float> x, y, vx, vy, mass;
+};
+
+// The body boundary (find_body_boundaries): per particle, the nearest body
+// within h - s/2 (-1: none), the distance to its surface, the outward normal
+// there, and the boundary displacement the relaxation gave it. Empty in a
+// world without bodies.
+struct BodyBoundary {
+  std::vector<int> body;
+  std::vector<float> distance, nx, ny, push_x, push_y;
+  bool empty() const { return body.empty(); }
+};
+
+// The relaxation's pressures (holding the densities until the pressures
+// replace them), and the pressures its iterations have applied so far in this
+// substep.
+struct RelaxationScratch {
+  std::vector<float> pressure, pressure_near;
+  std::vector<float> applied_pressure, applied_pressure_near;
+};
+
+// The passes' working arrays, rebuilt every substep, each under the name of
+// the pass that writes it; a pass takes the ones it reads or writes as
+// arguments. Arrays a pass needs only while it runs it borrows from the arena.
 struct PassScratch {
-  // The grid stage (sort_by_cell): cells, the sort's order and its second buffer.
+  // The grid stage (sort_by_cell): the cells, the sort's order, its second buffer.
   NeighbourGrid grid;
   std::vector<uint32_t> order;
   std::vector<uint32_t> index_of_id;  // stable id -> current index, kNoIndex if gone
   Particles scratch;
-  // The body boundary (find_body_boundaries): per particle, the nearest body
-  // within h - s/2 (-1: none), the distance to its surface, the outward normal
-  // there, and the boundary displacement given.
-  std::vector<int> boundary_body;
-  std::vector<float> boundary_distance, boundary_nx, boundary_ny, boundary_push_x, boundary_push_y;
-  // The relaxation: densities, then pressures, and the pressures its
-  // iterations have applied so far in this substep.
-  std::vector<float> pressure, pressure_near;
-  std::vector<float> applied_pressure, applied_pressure_near;
-  // Viscosity: the velocity changes and each particle's damping.
-  std::vector<float> dvx, dvy, damping;
-  // The spring displacements' sums (springs.cpp), 3n each: the terms from the
-  // row of cells above a particle, its own row and the row below.
-  std::vector<float> spring_acc_x, spring_acc_y;
+  BodyBoundary body_boundary;
+  RelaxationScratch relaxation;
+  VelocityChanges viscosity;
   PositionCorrections corrections;
-  // Copies with simd::kLanes of padding, for the vectorised neighbour loops.
-  std::vector<float> pad_x, pad_y, pad_vx, pad_vy, pad_mass;
-  // Sources and drains: which particles stay.
-  std::vector<uint8_t> keep;
+  PaddedParticles padded;
   ScratchArena arena;
 };
 
@@ -226,15 +244,31 @@ struct WorldState : WorldDefinition, DynamicState, RunContext, DerivedConstants,
   ThreadPool& threads_pool() { return *pool; }
 };
 
+// What the passes over neighbours read: the particles in the order the grid
+// stage sorted them, that grid, the settings and the derived constants, and
+// the threads. What a pass writes are its other arguments.
+struct NeighbourPassInputs {
+  const Particles& p;
+  const NeighbourGrid& grid;
+  const WorldSettings& settings;
+  const DerivedConstants& derived;
+  ThreadPool& pool;
+  size_t n() const { return p.size(); }
+  size_t nmat() const { return derived.mc.size(); }
+};
+inline NeighbourPassInputs neighbour_pass_inputs(WorldState& s) {
+  return {s.p, s.grid, s.settings, s, s.threads_pool()};
+}
+
 // Sum of (1 - r/h) over the rest lattice (for bounds on pair sums).
-float lattice_sum_linear(const WorldState& s);
+float lattice_sum_linear(const WorldSettings& set);
 // Recomputes MaterialConstants, pair tables and obstacle shapes from the definition.
 void rebuild_derived(WorldState& s);
 // Gives particles added since the last substep (no springs yet) their empty rows.
-void extend_spring_rows(WorldState& s);
+void extend_spring_rows(DynamicState& state, bool any_springs);
 // Removes the particles whose keep[i] == 0, with their spring rows; springs that
 // point at them are dropped by the next adjustment, which finds no index for them.
-void remove_particles(WorldState& s, const std::vector<uint8_t>& keep);
+void remove_particles(DynamicState& state, const std::vector<uint8_t>& keep);
 // Removes the particles inside body k (grown by the collision radius): a body
 // placed in a fluid displaces it. Returns how many.
 size_t remove_particles_inside_body(WorldState& s, size_t k);
@@ -282,8 +316,8 @@ inline Vec2 coincident_direction(uint32_t id_i, uint32_t id_j) {
 // 3x3 cells around particle i (candidates: the caller tests the distance). Inner
 // loops over a range are branch-free in the passes, so that they stream.
 template <class Fn>
-inline void for_each_candidate_range(const WorldState& s, size_t i, Fn&& fn) {
-  s.grid.for_each_neighbour_range(s.grid.particle_cell(i), fn);
+inline void for_each_candidate_range(const NeighbourGrid& grid, size_t i, Fn&& fn) {
+  grid.for_each_neighbour_range(grid.particle_cell(i), fn);
 }
 
 // Ids are never reused, so the id index and the spring rows, both indexed by
@@ -298,7 +332,7 @@ bool ids_due_for_compaction(const WorldState& s);
 void compact_ids(WorldState& s);
 
 // Each material's particle mass, by material index.
-std::vector<float> material_masses(const WorldState& s);  // padded_masses.cpp
+std::vector<float> material_masses(const std::vector<MaterialConstants>& mc);  // padded_masses.cpp
 
 // Which materials are in use, by particles or by sources (a source's material
 // counts before it emits): the one place this is worked out.
@@ -306,61 +340,108 @@ std::vector<bool> materials_present(const WorldState& s);
 // The same as ascending material indices.
 std::vector<int> material_indices_in_use(const WorldState& s);
 
-// The stages, one file each (src/sim/<stage>.cpp). The pair kernels among them
-// (pair_kernels.hpp) call the copy built for this CPU.
-void emit_and_remove(WorldState& s, float dt);  // sources_and_drains.cpp
-void sort_by_cell(WorldState& s);               // world.cpp
+// The stages, one file each (src/sim/<stage>.cpp), as the stage table calls
+// them (substep.cpp). The pair kernels among them (pair_kernels.hpp) call the
+// copy built for this CPU.
+
+// Sources emit; drains, lifetimes and the cap remove; the cap's message goes
+// to messages once (sources_and_drains.cpp).
+void emit_and_remove(const WorldDefinition& definition, bool any_springs, DynamicState& state,
+                     std::vector<std::string>& messages, float dt);
+// The grid stage: spring rows for new particles, the particles sorted by cell
+// into the grid (Particles::permute, NeighbourGrid::sort), the id index
+// rebuilt (world.cpp).
+void sort_by_cell(WorldState& s);
 // v += dt g, and the user's push or pull (forces.cpp).
 void apply_forces(Particles& p, Vec2 gravity, const UserForce& force, ThreadPool& pool, float dt);
-void apply_viscosity(WorldState& s, float dt);  // viscosity.cpp
+
+// Viscosity impulses (Alg. 5) as velocity changes, not applied (viscosity.cpp);
+// and the plain scalar version the tests compare them with.
+void viscosity_impulses(const NeighbourPassInputs& in, PaddedParticles& padded, ScratchArena& arena,
+                        VelocityChanges& out, float dt);
+void viscosity_impulses_reference(const NeighbourPassInputs& in, VelocityChanges& out, float dt);
 // Whether some particle's viscous damping may reach 1, for the fastest speed
 // and the materials present (viscosity_bound.cpp).
-bool viscosity_may_overshoot(const WorldState& s, float dt, float max_speed_squared,
+bool viscosity_may_overshoot(const NeighbourPassInputs& in, float dt, float max_speed_squared,
                              const std::vector<char>& present);
-// The velocity changes of apply_viscosity (dvx, dvy), not applied; and the plain
-// scalar version the tests compare them with.
-void viscosity_impulses(WorldState& s, float dt);            // viscosity.cpp
-void viscosity_impulses_reference(WorldState& s, float dt);  // viscosity_reference.cpp
+// v += dv (forces.cpp).
+void apply_velocity_changes(Particles& p, const VelocityChanges& dv, ThreadPool& pool);
+
 // x_prev = x, x += dt v, and the corrections cleared (forces.cpp).
 void predict_positions(Particles& p, PositionCorrections& corrections, ThreadPool& pool, float dt);
-// Alg. 4 then Alg. 3, in one pass (springs.cpp).
-void relax_springs(WorldState& s, float dt);
-void relax_springs_reference(WorldState& s, float dt);  // springs_reference.cpp
-void relax_density(WorldState& s, float dt);            // density_relaxation.cpp
-// The displacements of relax_density (disp_x, disp_y, boundary pushes), not applied;
-// and the plain scalar version the tests compare them with.
-// iteration: which pass of the substep's relaxation (RelaxationPolicy).
-void relaxation_displacements(WorldState& s, float dt,
-                              int iteration = 0);  // density_relaxation.cpp
-// pad_mass = each particle's mass, padded for eight-wide loads; true when every
-// particle is of one material (the pair loops then skip the per-pair lookups).
-bool fill_padded_masses(WorldState& s);                            // padded_masses.cpp
-void relaxation_displacements_reference(WorldState& s, float dt);  // *_reference.cpp
-void build_boundary_table(WorldState& s);                          // body_boundary.cpp
+
+// Alg. 4 then Alg. 3, in one pass (springs.cpp): the springs adjusted, made
+// and torn, and their displacements in out.disp, not applied; and the plain
+// scalar version the tests compare it with.
+void relax_springs(const NeighbourPassInputs& in, const std::vector<uint32_t>& index_of_id,
+                   Springs& springs, PaddedParticles& padded, ScratchArena& arena,
+                   PositionCorrections& out, float dt);
+void relax_springs_reference(const NeighbourPassInputs& in,
+                             const std::vector<uint32_t>& index_of_id, Springs& springs,
+                             PositionCorrections& out, float dt);  // springs_reference.cpp
+// The spring pass has seen the newborn particles: they are newborn no more.
+void clear_newborn(Particles& p, ThreadPool& pool);  // forces.cpp
+
+// The displacements of one relaxation pass (Alg. 2) in out.disp, with the
+// body boundary's pushes in boundary.push, not applied (density_relaxation.cpp);
+// and the plain scalar version the tests compare them with. iteration: which
+// pass of the substep's relaxation (RelaxationPolicy).
+void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                              RelaxationScratch& scratch, PaddedParticles& padded,
+                              ScratchArena& arena, PositionCorrections& out, float dt,
+                              int iteration = 0);
+void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBoundary& boundary,
+                                        RelaxationScratch& scratch, PositionCorrections& out,
+                                        float dt);  // density_relaxation_reference.cpp
+// padded.mass = each particle's mass, padded for eight-wide loads; true when
+// every particle is of one material (the pair loops then skip the per-pair
+// lookups, and padded.mass is not filled) (padded_masses.cpp).
+bool fill_padded_masses(const Particles& p, const std::vector<MaterialConstants>& mc,
+                        ThreadPool& pool, PaddedParticles& padded);
+
+// The kernel sums of the lattice continued into a body (body_boundary.cpp).
+void build_boundary_table(const WorldSettings& set, BoundaryTable& t);
+// Finds each particle's nearest body within h - s/2 (out.body and the rest)
+// and sizes out.push; false, with the arrays empty, without bodies (engine
+// null) (body_boundary.cpp).
+bool find_body_boundaries(const NeighbourPassInputs& in, const BodyEngine* engine,
+                          BodyBoundary& out);
+// The reaction to the boundary pushes of the last relaxation pass, as impulses
+// on the dynamic bodies (body_boundary.cpp).
+void apply_boundary_reactions(const Particles& p, const DerivedConstants& derived,
+                              const BodyBoundary& boundary, const std::vector<BodyState>& bodies,
+                              BodyEngine& engine, float dt);
+// Adds to (rho, rho_near) the kernel sums of the body boundary and the wall
+// images for particle i (body_boundary.cpp).
+void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
+                          const float* x, const float* y, float* rho, float* rho_near);
+// Adds to (dx, dy) the push of the body boundary and then of the wall images
+// on particle i, with the pass's pressures; fills boundary.push_x/y[i] near a
+// body (body_boundary.cpp).
+void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
+                               const float* x, const float* y, const float* pressure,
+                               const float* pressure_near, float dt2, float* dx, float* dy);
 // The domain walls as mirrors (WorldSettings::mirror_walls): the kernel sums
 // of the images of a particle's neighbours added to its density and
 // near-density, and their push (wall_boundary.cpp).
 bool near_a_wall(const WorldSettings& set, float x, float y);
-void add_wall_images(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
-                     float* rho_near);
-Vec2 wall_image_push(const WorldState& s, size_t i, const float* x, const float* y,
+void add_wall_images(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
+                     float* rho, float* rho_near);
+Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
                      const float* pressure, const float* pressure_near, float dt2);
-// Adds to (rho, rho_near) the kernel sums of the body boundary and the wall
-// images for particle i (body_boundary.cpp).
-void add_boundary_density(const WorldState& s, size_t i, const float* x, const float* y, float* rho,
-                          float* rho_near);
-// Adds to (dx, dy) the push of the body boundary and then of the wall images
-// on particle i, with the pass's pressures; fills boundary_push_x/y[i] near a
-// body (body_boundary.cpp).
-void add_boundary_displacement(WorldState& s, size_t i, const float* x, const float* y,
-                               const float* pressure, const float* pressure_near, float dt2,
-                               float* dx, float* dy);
-// Finds each particle's nearest body within h - s/2 (boundary_body and the rest)
-// and sizes boundary_push; false, with the arrays empty, in a world without bodies.
-bool find_body_boundaries(WorldState& s);                // body_boundary.cpp
-void apply_boundary_reactions(WorldState& s, float dt);  // body_boundary.cpp
-void couple_bodies(WorldState& s, float dt);             // body_coupling.cpp
-void resolve_collisions(WorldState& s, float dt);        // collisions.cpp
+
+// The bodies: Box2D's step, then each particle's collision with them, its
+// correction summed into corrections.corr and its reaction given to the body
+// (body_coupling.cpp). p is the particles in.p reads, corrected in place:
+// each particle's correction depends only on its own position.
+void couple_bodies(Particles& p, PositionCorrections& corrections, const NeighbourPassInputs& in,
+                   const std::vector<BodyState>& bodies, const BodyGrab& grab, BodyEngine& engine,
+                   float dt);
+// Walls and static obstacles (collisions.cpp): positions corrected in place,
+// the corrections summed into corrections.corr.
+void resolve_collisions(Particles& p, PositionCorrections& corrections,
+                        const WorldSettings& settings, const DerivedConstants& derived,
+                        ThreadPool& pool, float dt);
 // x += disp and corr += disp: the position corrections of springs, relaxation
 // and collisions are summed apart from the positions, so that the velocity
 // update v = (x - x_prev) / dt can be done as v = v_predicted + corr / dt. The
