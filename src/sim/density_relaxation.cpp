@@ -51,10 +51,6 @@ constexpr size_t kGrain = 1024;
 using simd::vfloat;
 using simd::vint;
 
-}  // namespace
-
-namespace {
-
 // The pressures a pass applies (Alg. 2 lines 11-12, and the iterations and
 // normalisation above), from particle i's density and near-density.
 struct PassPressures {
@@ -210,12 +206,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           }
         }
         // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
-        vfloat share_i = d, share_j = d;
-        if constexpr (!kOneMaterial) mass_shares<false>(d, mass_i, pmass, j, &share_i, &share_j);
-        to_i[0] = -share_i * ux;
-        to_i[1] = -share_i * uy;
-        to_j[0] = share_j * ux;
-        to_j[1] = share_j * uy;
+        opposite_pair_terms<kOneMaterial>(d, ux, uy, mass_i, pmass, j, to_i, to_j);
       };
     });
   });

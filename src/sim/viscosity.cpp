@@ -197,13 +197,7 @@ void viscosity_impulses(const NeighbourPassInputs& in, PaddedParticles& padded, 
           const vfloat impulse =
               scale * (kOneMaterial ? half_dtv : dtv) * a * (sigma * u + beta * inward * inward);
           // line 9, mass-aware; half each for equal masses (the paper's I/2)
-          vfloat share_i = impulse, share_j = impulse;
-          if constexpr (!kOneMaterial)
-            mass_shares<false>(impulse, mass_i, pmass, j, &share_i, &share_j);
-          to_i[0] = -share_i * nx;
-          to_i[1] = -share_i * ny;
-          to_j[0] = share_j * nx;
-          to_j[1] = share_j * ny;
+          opposite_pair_terms<kOneMaterial>(impulse, nx, ny, mass_i, pmass, j, to_i, to_j);
         };
       });
     });
