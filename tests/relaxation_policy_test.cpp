@@ -4,6 +4,7 @@
 // save and load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "test_support.hpp"
@@ -70,9 +71,34 @@ TEST(RelaxationPolicy, IterationsBringTheFluidCloserToItsRestDensity) {
   EXPECT_LT(three, one);
 }
 
+// Chebyshev's acceleration converges to the same backward-Euler relaxation
+// in fewer iterations: with as many iterations, the fluid ends closer to its
+// rest density. Extrapolating the pressure increments must not make the
+// relaxation a source of energy either: released from rest, the column's
+// energy may only fall.
+TEST(RelaxationPolicy, ChebyshevIterationsBringTheFluidCloserToRestWithoutAddingEnergy) {
+  auto run = [](bool chebyshev) {
+    WorldConfig c = fast_dam_break(true, 3);
+    c.settings.relaxation.chebyshev = chebyshev;
+    World w(c);
+    const double start = mechanical_energy(w);
+    double highest = start;
+    for (int k = 0; k < 60 && !w.failed(); ++k) {
+      w.step();
+      highest = std::max(highest, mechanical_energy(w));
+    }
+    EXPECT_FALSE(w.failed()) << w.failure().reason;
+    EXPECT_LE(highest, start) << (chebyshev ? "chebyshev" : "plain");
+    return compute_stats(w).density_error_mean;
+  };
+  const double plain = run(false), chebyshev = run(true);
+  EXPECT_LT(chebyshev, plain);
+}
+
 TEST(RelaxationPolicy, SameStateHashFor1_2And3ThreadsWithIterations) {
-  auto hash = [](int threads) {
+  auto hash = [](int threads, bool chebyshev) {
     WorldConfig c = fast_dam_break(true, 3, 4);
+    c.settings.relaxation.chebyshev = chebyshev;
     c.threads = threads;
     World w(c);
     for (int k = 0; k < 10; ++k)
@@ -80,15 +106,18 @@ TEST(RelaxationPolicy, SameStateHashFor1_2And3ThreadsWithIterations) {
     EXPECT_FALSE(w.failed());
     return w.state_hash();
   };
-  const uint64_t one = hash(1);
-  EXPECT_EQ(hash(2), one);
-  EXPECT_EQ(hash(3), one);
+  for (const bool chebyshev : {false, true}) {
+    const uint64_t one = hash(1, chebyshev);
+    EXPECT_EQ(hash(2, chebyshev), one);
+    EXPECT_EQ(hash(3, chebyshev), one);
+  }
 }
 
 TEST(RelaxationPolicy, SaveLoadKeepsThePolicyAndContinuesBitIdentically) {
   // The paper's pass, iterated, at its own adaptive substep count.
   WorldConfig c = fast_dam_break(false, 2, 0);
   c.settings.relaxation.tolerance = 1.5f;
+  c.settings.relaxation.chebyshev = true;
   World straight(c);
   World first(c);
   for (int k = 0; k < 10; ++k) {
@@ -101,6 +130,7 @@ TEST(RelaxationPolicy, SaveLoadKeepsThePolicyAndContinuesBitIdentically) {
   EXPECT_EQ(resumed.settings().relaxation.iterations, 2);
   EXPECT_FALSE(resumed.settings().relaxation.normalised);
   EXPECT_FLOAT_EQ(resumed.settings().relaxation.tolerance, 1.5f);
+  EXPECT_TRUE(resumed.settings().relaxation.chebyshev);
   for (int k = 0; k < 10; ++k) {
     straight.step();
     resumed.step();

@@ -468,12 +468,15 @@ TEST(SceneLoad, RelaxationPolicy) {
   const RelaxationPolicy defaults = parse_ok(minimal()).config.settings.relaxation;
   EXPECT_EQ(defaults.iterations, 1);
   EXPECT_TRUE(defaults.normalised);
+  EXPECT_FALSE(defaults.chebyshev);
   const RelaxationPolicy p =
-      parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2})"))
+      parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2,)"
+                       R"( "chebyshev": true})"))
           .config.settings.relaxation;
   EXPECT_EQ(p.iterations, 3);
   EXPECT_FALSE(p.normalised);
   EXPECT_FLOAT_EQ(p.tolerance, 2.0f);
+  EXPECT_TRUE(p.chebyshev);
 }
 
 TEST(SceneErrors, ADomainTooSmallOrTooLargeForH) {

@@ -135,6 +135,11 @@ struct RelaxationPolicy {
   // its stiffness says a fluid at rest may be made, >= 1. At 1 the pass at
   // rest is the paper's.
   float tolerance = 1.0f;
+  // With iterations > 1 and normalised: accelerate the iterations by
+  // Chebyshev's semi-iterative method (Wang 2015), each particle's spectral
+  // radius taken as 1 minus its normalisation's scale: the same backward-Euler
+  // relaxation in fewer iterations (MODEL.md section 9, item 9).
+  bool chebyshev = false;
 };
 
 // The largest h over spacing: some 3,200 neighbours a particle. The rest

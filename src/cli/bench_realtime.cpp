@@ -69,7 +69,9 @@ nlohmann::json measure(double spacing, int threads, const RealtimeOptions& o) {
   j["realtime_factor"] = wall > 0 ? world.time() / wall : 0.0;
   j["substeps"] = done ? static_cast<double>(substeps) / done : 0.0;
   j["iterations"] = relax.iterations;
-  j["relaxation"] = {{"normalised", relax.normalised}, {"tolerance", relax.tolerance}};
+  j["relaxation"] = {{"normalised", relax.normalised},
+                     {"tolerance", relax.tolerance},
+                     {"chebyshev", relax.chebyshev}};
   j["density_error_mean"] = samples ? error_sum / samples : st.density_error_mean;
   j["density_error_max"] = error_max;
   j["density_error_final"] = st.density_error_mean;

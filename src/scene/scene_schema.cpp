@@ -210,13 +210,15 @@ class SceneReader {
 
   void read_relaxation(const Json& v) {
     RelaxationPolicy& policy = settings().relaxation;
-    ObjectReader o(values_, v, "relaxation", {"iterations", "normalised", "tolerance"});
+    ObjectReader o(values_, v, "relaxation",
+                   {"iterations", "normalised", "tolerance", "chebyshev"});
     if (auto n =
             o.integer("iterations", Range{Range::Bound::kClosed, 1, Range::Bound::kClosed, 64}))
       policy.iterations = static_cast<int>(*n);
     if (auto b = o.boolean("normalised")) policy.normalised = *b;
     if (auto t = o.number("tolerance", Range::at_least(1)))
       policy.tolerance = static_cast<float>(*t);
+    if (auto b = o.boolean("chebyshev")) policy.chebyshev = *b;
     o.finish();
   }
 

@@ -106,7 +106,8 @@ Json substeps_json(const SubstepPolicy& p) {
 Json relaxation_json(const RelaxationPolicy& p) {
   return Json{{"iterations", p.iterations},
               {"normalised", p.normalised},
-              {"tolerance", number(p.tolerance)}};
+              {"tolerance", number(p.tolerance)},
+              {"chebyshev", p.chebyshev}};
 }
 
 Json obstacle_json(const Obstacle& o) {

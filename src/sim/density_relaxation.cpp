@@ -26,8 +26,11 @@
 // to rest. Later iterations of a
 // substep apply only the change of the pressures since the earlier ones
 // (applied_pressure), so the iterations converge to the relaxation with the
-// pressures of the positions they end with (backward Euler). One iteration
-// without normalisation is exactly the paper's pass.
+// pressures of the positions they end with (backward Euler); with
+// RelaxationPolicy::chebyshev each increment is extrapolated by Chebyshev's
+// semi-iterative method, which converges there in fewer iterations (MODEL.md
+// section 9, item 9). One iteration without normalisation is exactly the
+// paper's pass.
 //
 // Both passes compute each pair once, for both its particles, eight candidates
 // at a time (pair_sweep.hpp, simd.hpp); the plain
@@ -51,6 +54,18 @@ constexpr size_t kGrain = 1024;
 using simd::vfloat;
 using simd::vint;
 
+// The weight of iteration k of Chebyshev's semi-iterative method for a
+// fixed-point iteration whose spectral radius is rho (Wang 2015, "A Chebyshev
+// semi-iterative approach for accelerating projective and position-based
+// dynamics"):
+// omega_0 = 1, omega_1 = 2 / (2 - rho^2), omega_k = 4 / (4 - rho^2 omega_(k-1)).
+float chebyshev_weight(float rho, int iteration) {
+  float omega = 1.0f;
+  for (int k = 1; k <= iteration; ++k)
+    omega = k == 1 ? 2.0f / (2.0f - rho * rho) : 4.0f / (4.0f - rho * rho * omega);
+  return omega;
+}
+
 // The pressures a pass applies (Alg. 2 lines 11-12, and the iterations and
 // normalisation above), from particle i's density and near-density.
 struct PassPressures {
@@ -59,6 +74,8 @@ struct PassPressures {
   float dt2, inv_h;
   float* applied;
   float* applied_near;
+  float* last;  // the last iteration's increments, with policy.chebyshev
+  float* last_near;
 
   void operator()(size_t i, const MaterialConstants& m, float rho_i, float rho_near_i,
                   float* pressure, float* pressure_near) const {
@@ -72,6 +89,16 @@ struct PassPressures {
       if (iteration == 0) applied[i] = applied_near[i] = 0.0f;
       p = (p - applied[i]) * scale;
       p_near = (p_near - applied_near[i]) * scale;
+      if (policy.chebyshev) {
+        // The slowest error of the iterations, the part of the pressure not
+        // yet applied, shrinks by 1 - scale an iteration: the spectral radius.
+        if (iteration == 0) last[i] = last_near[i] = 0.0f;
+        const float omega = chebyshev_weight(1.0f - scale, iteration);
+        p = omega * p + (omega - 1.0f) * last[i];
+        p_near = omega * p_near + (omega - 1.0f) * last_near[i];
+        last[i] = p;
+        last_near[i] = p_near;
+      }
       applied[i] += p;
       applied_near[i] += p_near;
     }
@@ -112,12 +139,16 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const bool iterative = policy.iterations > 1 || policy.normalised;
   scratch.applied_pressure.resize(iterative ? n : 0);
   scratch.applied_pressure_near.resize(iterative ? n : 0);
+  scratch.last_increment.resize(iterative && policy.chebyshev ? n : 0);
+  scratch.last_increment_near.resize(iterative && policy.chebyshev ? n : 0);
   const PassPressures pass_pressures{policy,
                                      iteration,
                                      dt2,
                                      inv_h,
                                      scratch.applied_pressure.data(),
-                                     scratch.applied_pressure_near.data()};
+                                     scratch.applied_pressure_near.data(),
+                                     scratch.last_increment.data(),
+                                     scratch.last_increment_near.data()};
 
   const std::vector<float> mass = material_masses(in.derived.mc);
   const float* attraction = in.derived.pair_attraction.data();

@@ -229,6 +229,7 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   ar.scalar(set.relaxation.iterations);
   serialize_flag(ar, set.relaxation.normalised);
   ar.scalar(set.relaxation.tolerance);
+  serialize_flag(ar, set.relaxation.chebyshev);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);

@@ -213,11 +213,13 @@ struct BodyBoundary {
 };
 
 // The relaxation's pressures (holding the densities until the pressures
-// replace them), and the pressures its iterations have applied so far in this
-// substep.
+// replace them), the pressures its iterations have applied so far in this
+// substep, and the last iteration's increments of them (for the Chebyshev
+// acceleration).
 struct RelaxationScratch {
   std::vector<float> pressure, pressure_near;
   std::vector<float> applied_pressure, applied_pressure_near;
+  std::vector<float> last_increment, last_increment_near;
 };
 
 // The passes' working arrays, rebuilt every substep, each under the name of
