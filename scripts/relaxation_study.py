@@ -55,7 +55,11 @@ def study_roundness(out):
     every = 0.5
     fig, ax = plt.subplots(figsize=(7, 4))
     for spacing in (0.02, 0.01, 0.005):
-        for label, sets in (("paper's pass", ["relaxation.normalised=false"]), ("normalised", [])):
+        series = (("paper's pass", ["relaxation.normalised=false"]), ("normalised", []),
+              ("normalised, 3 iterations", ["relaxation.iterations=3"]),
+              ("normalised, 3 iterations, Chebyshev",
+               ["relaxation.iterations=3", "relaxation.chebyshev=true"]))
+    for label, sets in series:
             with tempfile.TemporaryDirectory() as d:
                 run("zero_g_drop", 10, [f"spacing={spacing}"] + sets, dump=d, dump_every=every)
                 files = sorted(glob.glob(os.path.join(d, "particles_*.csv")))
@@ -75,7 +79,11 @@ def study_roundness(out):
 
 def study_substeps(out):
     fig, ax = plt.subplots(figsize=(7, 4))
-    for label, sets in (("paper's pass", ["relaxation.normalised=false"]), ("normalised", [])):
+    series = (("paper's pass", ["relaxation.normalised=false"]), ("normalised", []),
+              ("normalised, 3 iterations", ["relaxation.iterations=3"]),
+              ("normalised, 3 iterations, Chebyshev",
+               ["relaxation.iterations=3", "relaxation.chebyshev=true"]))
+    for label, sets in series:
         counts, errors = [], []
         for n in (6, 8, 10, 12, 16, 20, 24, 30):
             with tempfile.TemporaryDirectory() as d:
