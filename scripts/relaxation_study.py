@@ -55,11 +55,7 @@ def study_roundness(out):
     every = 0.5
     fig, ax = plt.subplots(figsize=(7, 4))
     for spacing in (0.02, 0.01, 0.005):
-        series = (("paper's pass", ["relaxation.normalised=false"]), ("normalised", []),
-              ("normalised, 3 iterations", ["relaxation.iterations=3"]),
-              ("normalised, 3 iterations, Chebyshev",
-               ["relaxation.iterations=3", "relaxation.chebyshev=true"]))
-    for label, sets in series:
+        for label, sets in (("paper's pass", ["relaxation.normalised=false"]), ("normalised", [])):
             with tempfile.TemporaryDirectory() as d:
                 run("zero_g_drop", 10, [f"spacing={spacing}"] + sets, dump=d, dump_every=every)
                 files = sorted(glob.glob(os.path.join(d, "particles_*.csv")))
