@@ -20,7 +20,19 @@ option(OOZE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(box2d 2.4 REQUIRED)
+# Box2D: its Debian source package compiled in (cmake/box2d_source.cmake says
+# why), else Debian's libbox2d-dev, whose results for bodies follow the C library.
+set(OOZE_BOX2D_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/third_party/box2d CACHE PATH
+    "Box2D's unpacked Debian source package (scripts/fetch-box2d-source.sh)")
+set(OOZE_BOX2D_BUNDLED OFF)
+if(EXISTS ${OOZE_BOX2D_SOURCE}/include/box2d/box2d.h)
+  set(OOZE_BOX2D_BUNDLED ON)
+else()
+  message(WARNING "No Box2D source in ${OOZE_BOX2D_SOURCE} (scripts/fetch-box2d-source.sh): "
+                  "linking Debian's libbox2d, so scenes with bodies are not bit-identical "
+                  "across CPUs or with the browser build")
+  find_package(box2d 2.4 REQUIRED)
+endif()
 
 # Results must not depend on the machine that built them: GCC's default
 # (-ffp-contract=fast) fuses a * b + c into one FMA where the target has it,
@@ -66,7 +78,20 @@ add_library(ooze::ooze_sim ALIAS ooze_sim)
 target_include_directories(ooze_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ooze_sim PUBLIC Threads::Threads PRIVATE box2d::box2d)
+target_link_libraries(ooze_sim PUBLIC Threads::Threads)
+if(OOZE_BOX2D_BUNDLED)
+  include(cmake/box2d_source.cmake)
+  ooze_add_box2d_objects(${OOZE_BOX2D_SOURCE})
+  target_compile_options(ooze_box2d PRIVATE -w)  # a dependency's own warnings
+  target_sources(ooze_sim PRIVATE $<TARGET_OBJECTS:ooze_box2d>)
+  target_include_directories(ooze_sim PRIVATE ${OOZE_BOX2D_SOURCE}/include)
+  # What links ooze_sim's passes directly (bench/) sees the same headers.
+  add_library(ooze_box2d_headers INTERFACE)
+  target_include_directories(ooze_box2d_headers INTERFACE ${OOZE_BOX2D_SOURCE}/include)
+  add_library(box2d::box2d ALIAS ooze_box2d_headers)
+else()
+  target_link_libraries(ooze_sim PRIVATE box2d::box2d)
+endif()
 target_compile_options(ooze_sim PRIVATE ${OOZE_WARNINGS})
 if(OOZE_MARCH_NATIVE)
   target_compile_options(ooze_sim PRIVATE -march=native)
@@ -217,6 +242,12 @@ install(DIRECTORY include/ooze DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${OOZE_SCENE_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/ooze/scenes)
 install(EXPORT oozeTargets NAMESPACE ooze:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ooze)
 include(CMakePackageConfigHelpers)
+if(OOZE_BOX2D_BUNDLED)
+  set(OOZE_BOX2D_DEPENDENCY "# Box2D is compiled into ooze_sim (cmake/box2d_source.cmake).")
+else()
+  set(OOZE_BOX2D_DEPENDENCY "# ooze_sim uses Box2D privately (rigid bodies); static, so its users link it too.
+find_dependency(box2d 2.4)")
+endif()
 configure_package_config_file(cmake/oozeConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/oozeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ooze)

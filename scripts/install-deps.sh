@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Ooze needs that are not installed yet.
-# Usage: scripts/install-deps.sh   (uses sudo when not run as root)
+# Installs the Debian 12 packages Ooze needs that are not installed yet, and
+# unpacks Debian's Box2D source package into third_party/box2d
+# (scripts/fetch-box2d-source.sh). Usage: scripts/install-deps.sh (uses sudo
+# when not run as root)
 set -euo pipefail
 
 packages=(
@@ -10,7 +12,8 @@ packages=(
   clang-format clang libclang-rt-14-dev
   libsdl2-dev libepoxy-dev libimgui-dev libstb-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri
-  ffmpeg xvfb xauth xdotool python3
+  ffmpeg xvfb xauth xdotool python3 dpkg-dev
+  chromium python3-websocket nodejs
 )
 
 missing=()
@@ -19,12 +22,12 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps: installing ${missing[*]}"
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+"$(dirname "$0")/fetch-box2d-source.sh"

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "ooze/portable_math.hpp"
+
 namespace ooze {
 
 struct Vec2 {
@@ -45,7 +47,7 @@ inline float length(Vec2 a) {
   return std::sqrt(dot(a, a));
 }
 inline Vec2 rotate(Vec2 a, float angle) {
-  const float c = std::cos(angle), s = std::sin(angle);
+  const float c = portable_cos(angle), s = portable_sin(angle);  // the same bits everywhere
   return {c * a.x - s * a.y, s * a.x + c * a.y};
 }
 inline Vec2 normalized(Vec2 a) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include "ooze/portable_math.hpp"
 
 namespace ooze::scene_impl {
 
@@ -13,7 +14,7 @@ double cross(Point o, Point a, Point b) {
 }
 
 double distance(Point a, Point b) {
-  return std::hypot(b.x - a.x, b.y - a.y);
+  return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
 }
 
 std::string short_number(double x) {
@@ -80,7 +81,7 @@ std::vector<Point> counter_clockwise(std::vector<Point> v) {
 }
 
 Extent placed_extent(const std::vector<Point>& local, Point position, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  const double c = portable_cos(angle), s = portable_sin(angle);
   Extent e{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
   for (const Point& p : local) {
     const Point q{position.x + c * p.x - s * p.y, position.y + s * p.x + c * p.y};

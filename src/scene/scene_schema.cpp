@@ -15,6 +15,7 @@
 #include "block_lattice.hpp"
 #include "body_geometry.hpp"
 #include "ooze/memory_budget.hpp"
+#include "ooze/portable_math.hpp"
 #include "suggest.hpp"
 
 namespace ooze::scene_impl {
@@ -876,7 +877,7 @@ class SceneReader {
             ob.b = *b;
             ob.center = (*a + *b) * 0.5f;
             ob.half_extents = {length(*b - *a) * 0.5f, ob.thickness * 0.5f};
-            ob.angle = std::atan2(b->y - a->y, b->x - a->x);
+            ob.angle = portable_atan2(b->y - a->y, b->x - a->x);
           }
         }
       }

@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "body_engine.hpp"
+#include "ooze/portable_math.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
@@ -75,7 +76,7 @@ bool find_body_boundaries(const NeighbourPassInputs& in, const BodyEngine* engin
   for (size_t k = 0; k < engine->size(); ++k) {
     const b2Body* body = engine->body(k);
     const Vec2 pos{body->GetPosition().x, body->GetPosition().y};
-    const float c = std::cos(body->GetAngle()), sn = std::sin(body->GetAngle());
+    const float c = portable_cos(body->GetAngle()), sn = portable_sin(body->GetAngle());
     const BodyShape& shape = in.derived.body_shapes[k];
     const float reach = shape.reach() + 2 * h;
     const uint32_t lo = grid.cell_of(pos.x - reach, pos.y - reach);

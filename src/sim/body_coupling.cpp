@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "body_engine.hpp"
+#include "ooze/portable_math.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
@@ -29,7 +30,7 @@ struct Pose {
 };
 Pose pose_of(const b2Body* body) {
   return {{body->GetPosition().x, body->GetPosition().y},
-          {std::cos(body->GetAngle()), std::sin(body->GetAngle())}};
+          {portable_cos(body->GetAngle()), portable_sin(body->GetAngle())}};
 }
 Vec2 to_local(const Pose& q, Vec2 p) {
   const Vec2 r = p - q.position;

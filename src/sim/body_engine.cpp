@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "body_shape.hpp"
+#include "ooze/portable_math.hpp"
 #include "world_state.hpp"
 
 // The smallest body side the scene and the World allow must keep Box2D's
@@ -68,7 +69,7 @@ BodyEngine::BodyEngine(const WorldState& s) {
       case Obstacle::Shape::kSegment: {
         const Vec2 d = o.b - o.a;
         add_box(body, (o.a + o.b) * 0.5f, {0.5f * length(d), 0.5f * o.thickness},
-                std::atan2(d.y, d.x), wall_friction);
+                portable_atan2(d.y, d.x), wall_friction);
         break;
       }
     }

@@ -23,6 +23,7 @@
 #include "body_shape.hpp"
 #include "ooze/material_parameters.hpp"
 #include "ooze/memory_budget.hpp"
+#include "ooze/portable_math.hpp"
 #include "substep.hpp"
 #include "world_state.hpp"
 
@@ -138,7 +139,7 @@ void rebuild_derived(WorldState& s) {
         break;
       case Obstacle::Shape::kBox:
         shape.center = o.center;
-        shape.axis = {std::cos(o.angle), std::sin(o.angle)};
+        shape.axis = {portable_cos(o.angle), portable_sin(o.angle)};
         shape.half = {o.half_extents.x + r_c, o.half_extents.y + r_c};
         break;
       case Obstacle::Shape::kSegment: {

@@ -10,6 +10,7 @@
 
 #include "body_shape.hpp"
 #include "neighbour_grid.hpp"
+#include "ooze/portable_math.hpp"
 #include "ooze/thread_pool.hpp"
 #include "ooze/world.hpp"
 #include "particles.hpp"
@@ -310,7 +311,7 @@ constexpr float kPaddingPosition = 1e30f;
 inline Vec2 coincident_direction(uint32_t id_i, uint32_t id_j) {
   uint64_t seed = (static_cast<uint64_t>(std::min(id_i, id_j)) << 32) | std::max(id_i, id_j);
   const float angle = random_unit(seed) * 6.2831853f;
-  const Vec2 d{std::cos(angle), std::sin(angle)};
+  const Vec2 d{portable_cos(angle), portable_sin(angle)};
   return id_i < id_j ? d : -d;
 }
 
