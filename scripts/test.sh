@@ -13,7 +13,10 @@ if [ "${OOZE_SANITIZE:-0}" = "1" ]; then
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 else
   build="$root/build"
-  "$root/scripts/build.sh" "$build" -DOOZE_WERROR="${OOZE_WERROR:-0}"
+  # The browser page too: its tests compare it with this build (tests/web).
+  "$root/scripts/build-web.sh" "$root/build-web"
+  "$root/scripts/build.sh" "$build" -DOOZE_WERROR="${OOZE_WERROR:-0}" \
+    -DOOZE_WEB_DIR="$root/build-web"
 fi
 cd "$build"
 exclude=()

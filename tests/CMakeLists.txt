@@ -33,6 +33,25 @@ if(NOT OOZE_SANITIZE)
   set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 300)
 endif()
 
+# The browser build (scripts/build-web.sh; scripts/test.sh passes its
+# directory): the same results as this build, and the page in headless
+# Chromium, which keeps its screenshot in artifacts/.
+set(OOZE_WEB_DIR "" CACHE PATH "The built browser page, for its tests (scripts/build-web.sh)")
+if(OOZE_WEB_DIR AND NOT OOZE_SANITIZE)
+  find_program(OOZE_NODE NAMES node nodejs REQUIRED)
+  find_program(OOZE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  add_test(NAME Web.SameStateHashesAsTheNativeBuild
+           COMMAND ${OOZE_NODE} --no-experimental-fetch
+                   ${CMAKE_CURRENT_SOURCE_DIR}/web/same_results.js ${OOZE_WEB_DIR}/ooze.js
+                   $<TARGET_FILE:ooze>)
+  add_test(NAME Web.ThePageWorksInHeadlessChromium
+           COMMAND ${OOZE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/web/page_test.py
+                   ${OOZE_WEB_DIR} $<TARGET_FILE:ooze> ${PROJECT_BINARY_DIR}/artifacts/web_page.png)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/artifacts)
+  set_tests_properties(Web.SameStateHashesAsTheNativeBuild Web.ThePageWorksInHeadlessChromium
+                       PROPERTIES TIMEOUT 300)
+endif()
+
 # Each extra copy of the pair kernels exports its table and nothing else.
 if(OOZE_DISPATCH_COPIES)
   foreach(isa avx2 avx512)

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/tools.hpp"
 #include "render/overlay.hpp"
 
 namespace ooze::app {
@@ -22,9 +23,8 @@ void draw_panel(Sandbox& sandbox);  // panel.cpp
 
 namespace {
 
-constexpr float kGravity = 9.81f;
+constexpr float kGravity = kToolGravity;
 constexpr int kPanelWidth = 360;
-constexpr float kMaxEmitSpeed = 8.0f;  // m/s, the fastest a drag throws new particles
 
 double now_seconds() {
   using namespace std::chrono;
@@ -35,37 +35,6 @@ std::string format_vec(Vec2 v) {
   char text[64];
   std::snprintf(text, sizeof text, "(%.2f, %.2f)", v.x, v.y);
   return text;
-}
-
-// Particles on the lattice inside a disc, skipping places already taken: a
-// drag over the same spot adds fluid without stacking particles on each other.
-size_t emit_disc(World& world, Vec2 center, float radius, Vec2 velocity, int material) {
-  const float s = world.settings().spacing, clear = 0.75f * s;
-  std::vector<Vec2> nearby;
-  const float reach = radius + s;
-  for (size_t i = 0; i < world.particle_count(); ++i) {
-    const float dx = world.x()[i] - center.x, dy = world.y()[i] - center.y;
-    if (dx * dx + dy * dy < reach * reach) nearby.push_back({world.x()[i], world.y()[i]});
-  }
-  std::vector<ParticleInit> add;
-  const int n = static_cast<int>(radius / s);
-  const WorldSettings& set = world.settings();
-  for (int j = -n; j <= n; ++j)
-    for (int i = -n; i <= n; ++i) {
-      const Vec2 p{center.x + i * s, center.y + j * s};
-      if ((i * s) * (i * s) + (j * s) * (j * s) > radius * radius) continue;
-      if (p.x < s * 0.5f || p.y < s * 0.5f || p.x > set.width - 0.5f * s ||
-          p.y > set.height - 0.5f * s)
-        continue;
-      bool free = true;
-      for (const Vec2 q : nearby)
-        if ((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) < clear * clear) {
-          free = false;
-          break;
-        }
-      if (free && world.body_at(p) < 0) add.push_back({p, velocity, material});
-    }
-  return world.add_particles(add);
 }
 
 }  // namespace
@@ -174,24 +143,24 @@ void Sandbox::set_gravity(Vec2 g) {
 }
 
 void Sandbox::spawn_body(bool circle, Vec2 at) {
-  BodyDef b;
-  b.shape = circle ? BodyDef::Shape::kCircle : BodyDef::Shape::kBox;
-  b.half_extents = {0.5f * panel_.body_size, 0.5f * panel_.body_size};
-  b.radius = 0.5f * panel_.body_size;
-  b.density = panel_.body_density;
-  const float half = 0.5f * panel_.body_size + 0.01f;
-  b.position = {std::clamp(at.x, half, snapshot_.width - half),
-                std::clamp(at.y, half, snapshot_.height - half)};
-  const size_t count = status_.bodies;
-  b.name = (circle ? "circle" : "box") + std::to_string(count);
   // The panel's values are checked as a scene's are: a refused one is a
   // message, never an exception on the simulation thread.
-  if (const std::string problem = body_problem(b); !problem.empty()) {
+  const float size = panel_.body_size, density = panel_.body_density;
+  BodyDef probe;
+  probe.shape = circle ? BodyDef::Shape::kCircle : BodyDef::Shape::kBox;
+  probe.half_extents = {0.5f * size, 0.5f * size};
+  probe.radius = 0.5f * size;
+  probe.density = density;
+  if (const std::string problem = body_problem(probe); !problem.empty()) {
     panel_.message = "cannot drop the body: " + problem;
     action(circle ? "circle refused" : "box refused");
     return;
   }
-  action(circle ? "body circle" : "body box", sim_->post([b](World& w) { w.add_body(b); }));
+  action(circle ? "body circle" : "body box", sim_->post([circle, at, size, density](World& w) {
+    std::string problem;
+    const BodyDef b = dropped_body(w, circle, at, size, density, &problem);
+    if (problem.empty()) w.add_body(b);
+  }));
 }
 
 void Sandbox::save_scene_file(const std::string& path) {
@@ -429,16 +398,7 @@ void Sandbox::handle_event(const SDL_Event& e) {
         }();
         grabbing_ = body >= 0;
         if (grabbing_)
-          action("grab", sim_->post([body, at](World& w) {
-            if (static_cast<size_t>(body) >= w.bodies().size()) return;  // reset meanwhile
-            const BodyState& b = w.bodies()[body];
-            BodyGrab g;
-            g.active = true;
-            g.body = static_cast<size_t>(body);
-            g.local_anchor = rotate(at - b.position, -b.angle);
-            g.target = at;
-            w.set_body_grab(g);
-          }));
+          action("grab", sim_->post([at](World& w) { w.set_body_grab(grab_at(w, at)); }));
       }
       break;
     }
@@ -469,9 +429,7 @@ void Sandbox::handle_event(const SDL_Event& e) {
 // Continuous input: emitting, erasing, pushing and dragging a grabbed body.
 void Sandbox::frame_input(double dt) {
   const Vec2 at = mouse_world();
-  Vec2 drag = (at - last_drag_world_) * static_cast<float>(1.0 / std::max(dt, 1e-3));
-  const float speed = std::sqrt(dot(drag, drag));
-  if (speed > kMaxEmitSpeed) drag = drag * (kMaxEmitSpeed / speed);
+  const Vec2 drag = drag_velocity(last_drag_world_, at, dt);
   last_drag_world_ = at;
   const float r = panel_.brush_radius;
   if (left_down_ && panel_.tool == Tool::kEmit) {
@@ -484,15 +442,7 @@ void Sandbox::frame_input(double dt) {
   if ((left_down_ && panel_.tool == Tool::kErase) || erase_key_down_)
     sim_->post([at, r](World& w) { w.remove_particles_in_circle(at, r); });
   const bool pushing = (left_down_ && panel_.tool == Tool::kPush) || (right_down_ && !grabbing_);
-  if (pushing)
-    sim_->post([at, r](World& w) {
-      UserForce f;
-      f.active = true;
-      f.center = at;
-      f.radius = 2.5f * r;
-      f.strength = 300.0f;
-      w.set_user_force(f);
-    });
+  if (pushing) sim_->post([at, r](World& w) { w.set_user_force(push_force(at, r)); });
   if (grabbing_)
     sim_->post([at](World& w) {
       BodyGrab g = w.body_grab();

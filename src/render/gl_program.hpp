@@ -1,7 +1,7 @@
 // Small OpenGL helpers: compiling and linking GLSL programs with readable errors.
 #pragma once
 
-#include <epoxy/gl.h>
+#include "render/gl.hpp"
 
 #include <string>
 

@@ -12,8 +12,7 @@ namespace ooze::render {
 namespace {
 
 // World coordinates to clip space: ndc = (origin + x * ppm) / size * 2 - 1.
-const char* kFlatVertex = R"(#version 330 core
-layout(location = 0) in vec2 position;
+const char* kFlatVertex = R"(layout(location = 0) in vec2 position;
 layout(location = 1) in vec4 color;
 uniform vec2 origin;
 uniform float ppm;
@@ -26,8 +25,7 @@ void main() {
   v_color = color;
 })";
 
-const char* kFlatFragment = R"(#version 330 core
-in vec4 v_color;
+const char* kFlatFragment = R"(in vec4 v_color;
 uniform bool round_points;
 out vec4 fragment;
 void main() {
@@ -36,8 +34,7 @@ void main() {
 })";
 
 // Splat: w = (1 - r^2)^2 over the sprite's disc; accumulates (w c, w) additively.
-const char* kSplatFragment = R"(#version 330 core
-in vec4 v_color;
+const char* kSplatFragment = R"(in vec4 v_color;
 out vec4 fragment;
 void main() {
   vec2 d = gl_PointCoord * 2.0 - 1.0;
@@ -48,8 +45,7 @@ void main() {
 })";
 
 // A full-screen triangle.
-const char* kCompositeVertex = R"(#version 330 core
-out vec2 uv;
+const char* kCompositeVertex = R"(out vec2 uv;
 void main() {
   vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
   uv = p * 0.5 + 0.5;
@@ -59,8 +55,7 @@ void main() {
 // The surface is where the splatted weight crosses `threshold`; smoothstep
 // gives an antialiased edge a pixel or two wide, a band just inside it is
 // lighter (the meniscus highlight), and the colour darkens slightly with depth.
-const char* kCompositeFragment = R"(#version 330 core
-in vec2 uv;
+const char* kCompositeFragment = R"(in vec2 uv;
 uniform sampler2D field;
 uniform float threshold;
 uniform float edge_width;
@@ -181,7 +176,9 @@ void Renderer::draw(const Snapshot& s, const ViewOptions& view, int framebuffer_
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_SCISSOR_TEST);
-  glEnable(GL_PROGRAM_POINT_SIZE);
+#if !defined(__EMSCRIPTEN__)
+  glEnable(GL_PROGRAM_POINT_SIZE);  // always on in OpenGL ES
+#endif
   glViewport(0, 0, fb_width_, fb_height_);
   glClearColor(0.078f, 0.086f, 0.11f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);

@@ -1,6 +1,6 @@
-// The OpenGL 3.3 renderer (docs/ARCHITECTURE.md section 1). It draws a Snapshot into the
-// framebuffer that is bound when draw() is called: the window's, or an
-// off-screen one for `ooze render`. It knows no window system.
+// The OpenGL 3.3 (and WebGL2) renderer (docs/ARCHITECTURE.md section 1). It draws a Snapshot into
+// the framebuffer that is bound when draw() is called: the window's, or an off-screen one for `ooze
+// render`. It knows no window system.
 //
 // The liquid surface: every particle is splatted as a point sprite with the
 // radial weight w = (1 - (r/R)^2)^2 into a float buffer that accumulates
@@ -10,7 +10,7 @@
 // rim, and divides out the weights, so fluids blend where they meet.
 #pragma once
 
-#include <epoxy/gl.h>
+#include "render/gl.hpp"
 
 #include <vector>
 

@@ -19,6 +19,9 @@
 #if defined(__AVX__)
 #include <immintrin.h>
 #endif
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#endif
 
 namespace ooze::detail::simd {
 
@@ -57,6 +60,13 @@ inline vfloat sqrt(vfloat v) {
   std::memcpy(&m, &v, sizeof m);
   m = _mm256_sqrt_ps(m);
   std::memcpy(&v, &m, sizeof v);
+  return v;
+#elif defined(__wasm_simd128__)
+  v128_t half[2];
+  std::memcpy(half, &v, sizeof v);
+  half[0] = wasm_f32x4_sqrt(half[0]);
+  half[1] = wasm_f32x4_sqrt(half[1]);
+  std::memcpy(&v, half, sizeof v);
   return v;
 #else
   for (int k = 0; k < kLanes; ++k)
@@ -100,6 +110,10 @@ inline bool any(vint mask) {
   __m256i m;
   std::memcpy(&m, &mask, sizeof m);
   return !_mm256_testz_si256(m, m);  // one instruction, not a loop over the lanes
+#elif defined(__wasm_simd128__)
+  v128_t half[2];
+  std::memcpy(half, &mask, sizeof mask);
+  return wasm_v128_any_true(wasm_v128_or(half[0], half[1]));
 #else
   for (int k = 0; k < kLanes; ++k)
     if (mask[k]) return true;
@@ -126,6 +140,10 @@ inline uint32_t mask_bits(vint mask) {
   __m256 m;
   std::memcpy(&m, &mask, sizeof m);
   return static_cast<uint32_t>(_mm256_movemask_ps(m));
+#elif defined(__wasm_simd128__)
+  v128_t half[2];
+  std::memcpy(half, &mask, sizeof mask);
+  return wasm_i32x4_bitmask(half[0]) | wasm_i32x4_bitmask(half[1]) << 4;
 #else
   uint32_t bits = 0;
   for (int k = 0; k < kLanes; ++k)
