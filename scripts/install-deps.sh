@@ -13,7 +13,7 @@ packages=(
   libsdl2-dev libepoxy-dev libimgui-dev libstb-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri
   ffmpeg xvfb xauth xdotool python3 dpkg-dev
-  chromium python3-websocket nodejs
+  chromium python3-websocket nodejs python3-vtk9 python3-meshio python3-numpy
 )
 
 missing=()

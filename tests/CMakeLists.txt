@@ -33,13 +33,20 @@ if(NOT OOZE_SANITIZE)
   set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 300)
 endif()
 
+# ooze run --export read back by VTK's own readers and meshio (Debian's
+# python3-vtk9 and python3-meshio).
+find_program(OOZE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME Export.FramesOpenInVtkAndMeshioAndMatchTheReport
+         COMMAND ${OOZE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/export/export_test.py
+                 $<TARGET_FILE:ooze>)
+set_tests_properties(Export.FramesOpenInVtkAndMeshioAndMatchTheReport PROPERTIES TIMEOUT 300)
+
 # The browser build (scripts/build-web.sh; scripts/test.sh passes its
 # directory): the same results as this build, and the page in headless
 # Chromium, which keeps its screenshot in artifacts/.
 set(OOZE_WEB_DIR "" CACHE PATH "The built browser page, for its tests (scripts/build-web.sh)")
 if(OOZE_WEB_DIR AND NOT OOZE_SANITIZE)
   find_program(OOZE_NODE NAMES node nodejs REQUIRED)
-  find_program(OOZE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   add_test(NAME Web.SameStateHashesAsTheNativeBuild
            COMMAND ${OOZE_NODE} --no-experimental-fetch
                    ${CMAKE_CURRENT_SOURCE_DIR}/web/same_results.js ${OOZE_WEB_DIR}/ooze.js

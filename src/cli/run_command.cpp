@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/frame_export.hpp"
 #include "cli/run_outputs.hpp"
 #include "cli/scene_loading.hpp"
 #include "ooze/scene.hpp"
@@ -25,6 +26,9 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string report, stats, dump_dir, save, load;
   double dump_every = 0;
+  std::string export_dir, export_format = "vtu", export_plane = "xy";
+  double export_fps = 0;  // 0: every step
+  bool export_springs = false;
   bool quiet = false;
 };
 
@@ -35,6 +39,60 @@ bool writable(const std::string& path, const char* flag) {
   if (probe) return true;
   std::cerr << "ooze run: " << flag << " " << path << ": cannot open for writing\n";
   return false;
+}
+
+// The --export flags: each needs --export, and --export and --dump exclude
+// each other (--dump DIR --dump-every S is --export DIR --export-format csv
+// --export-fps 1/S).
+bool export_flags_ok(const RunOptions& o) {
+  ExportFormat format;
+  ExportPlane plane;
+  const bool extras =
+      o.export_format != "vtu" || o.export_plane != "xy" || o.export_fps != 0 || o.export_springs;
+  if (o.export_dir.empty() && extras) {
+    std::cerr << "ooze run: --export-format, --export-fps, --export-plane and --export-springs "
+                 "need --export DIR\n";
+    return false;
+  }
+  if (!o.export_dir.empty() && !o.dump_dir.empty()) {
+    std::cerr << "ooze run: give --export or --dump, not both (--dump is --export with "
+                 "--export-format csv)\n";
+    return false;
+  }
+  if (!parse_export_format(o.export_format, &format)) {
+    std::cerr << "ooze run: --export-format must be vtu, ply or csv, got \"" << o.export_format
+              << "\"\n";
+    return false;
+  }
+  if (!parse_export_plane(o.export_plane, &plane)) {
+    std::cerr << "ooze run: --export-plane must be xy or xz, got \"" << o.export_plane << "\"\n";
+    return false;
+  }
+  if (o.export_fps < 0 || !std::isfinite(o.export_fps)) {
+    std::cerr << "ooze run: --export-fps must be > 0, got " << o.export_fps << "\n";
+    return false;
+  }
+  if (o.export_springs && format != ExportFormat::kVtu) {
+    std::cerr << "ooze run: --export-springs needs --export-format vtu\n";
+    return false;
+  }
+  return true;
+}
+
+ExportOptions export_options(const RunOptions& o, double step_rate) {
+  ExportOptions e;
+  if (!o.dump_dir.empty()) {
+    e.dir = o.dump_dir;
+    e.format = ExportFormat::kCsv;
+    e.fps = 1.0 / o.dump_every;
+    return e;
+  }
+  e.dir = o.export_dir;
+  parse_export_format(o.export_format, &e.format);
+  parse_export_plane(o.export_plane, &e.plane);
+  e.fps = o.export_fps > 0 ? o.export_fps : step_rate;
+  e.springs = o.export_springs;
+  return e;
 }
 
 int run(const RunOptions& o) {
@@ -58,6 +116,7 @@ int run(const RunOptions& o) {
     std::cerr << "ooze run: --dump-every needs --dump DIR\n";
     return kExitBadInput;
   }
+  if (!export_flags_ok(o)) return kExitBadInput;
   if (!thread_flag_ok("ooze run", o.threads)) return kExitBadInput;
 
   std::optional<World> world;
@@ -87,14 +146,22 @@ int run(const RunOptions& o) {
               << world->settings().time_step << " s), got " << o.dump_every << "\n";
     return kExitBadInput;
   }
+  const double step_rate = 1.0 / world->settings().time_step;
+  if (o.export_fps > step_rate * (1 + 1e-6)) {
+    std::cerr << "ooze run: --export-fps must be at most the step rate (" << step_rate
+              << " per simulated second), got " << o.export_fps << "\n";
+    return kExitBadInput;
+  }
   if (!writable(o.report, "--report") || !writable(o.stats, "--stats") ||
       !writable(o.save, "--save"))
     return kExitBadInput;
-  if (!o.dump_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.dump_dir, ec);
-    if (ec) {
-      std::cerr << "ooze run: --dump " << o.dump_dir << ": " << ec.message() << "\n";
+  std::unique_ptr<FrameExporter> exporter;
+  if (!o.dump_dir.empty() || !o.export_dir.empty()) {
+    const char* flag = o.dump_dir.empty() ? "--export" : "--dump";
+    try {
+      exporter = std::make_unique<FrameExporter>(export_options(o, step_rate));
+    } catch (const std::exception& e) {
+      std::cerr << "ooze run: " << flag << " " << e.what() << "\n";
       return kExitBadInput;
     }
   }
@@ -104,22 +171,8 @@ int run(const RunOptions& o) {
     stats = std::make_unique<StatsWriter>(o.stats, *world, materials);
     stats->write_row(*world);
   }
-  int dump_index = 0;
-  double next_dump = world->time();
   auto dump_if_due = [&] {
-    if (o.dump_dir.empty()) return;
-    if (world->time() + 1e-9 >= next_dump) {
-      char file[64];
-      std::snprintf(file, sizeof file, "particles_%06d.csv", dump_index);
-      write_particle_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
-      if (!world->bodies().empty()) {
-        std::snprintf(file, sizeof file, "bodies_%06d.csv", dump_index);
-        write_body_dump((std::filesystem::path(o.dump_dir) / file).string(), *world);
-      }
-      ++dump_index;
-      while (next_dump <= world->time() + 1e-9)
-        next_dump += o.dump_every;
-    }
+    if (exporter) exporter->maybe_write(*world);
   };
 
   if (!o.quiet)
@@ -142,6 +195,7 @@ int run(const RunOptions& o) {
     }
     progress.update(*world, true);
     progress.finish();
+    if (exporter) exporter->finish();  // ooze.pvd lists the frames written
   } catch (const std::exception& e) {
     std::cerr << "ooze run: " << e.what() << "\n";
     return kExitRunFailed;
@@ -152,6 +206,10 @@ int run(const RunOptions& o) {
   RunSummary summary;
   summary.wall_seconds = wall;
   summary.threads = world->threads();
+  if (exporter) {
+    summary.export_frames = exporter->frames();
+    summary.export_seconds = exporter->seconds();
+  }
   try {
     if (stats) stats->finish();
     if (!o.report.empty()) write_report(o.report, *world, materials, summary);
@@ -179,6 +237,9 @@ int run(const RunOptions& o) {
                 world->spring_count(), world->last_substeps(), st.max_speed);
     std::printf("density error mean %.4f max %.4f, nan %zu, outside %zu\n", st.density_error_mean,
                 st.density_error_max, st.nan_count, st.outside_count);
+    if (exporter)
+      std::printf("exported %d frames in %.2f s of the wall time\n", exporter->frames(),
+                  exporter->seconds());
     std::printf("state hash %s\n", hex_hash(world->state_hash()).c_str());
   }
   return kExitOk;
@@ -195,8 +256,19 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--set", o->overrides, "Override a scene value by JSON path: KEY=VALUE");
   cmd->add_option("--report", o->report, "Write a JSON report to FILE at the end");
   cmd->add_option("--stats", o->stats, "Write per-frame CSV statistics to FILE");
-  cmd->add_option("--dump", o->dump_dir, "Write particle CSV snapshots into DIR");
-  cmd->add_option("--dump-every", o->dump_every, "Simulated seconds between snapshots");
+  cmd->add_option("--export", o->export_dir,
+                  "Write frames into DIR for ParaView, Blender or Houdini (see --export-format)");
+  cmd->add_option("--export-format", o->export_format,
+                  "vtu (with DIR/ooze.pvd), ply or csv (default vtu)");
+  cmd->add_option("--export-fps", o->export_fps,
+                  "Frames per simulated second (default: every step)");
+  cmd->add_option("--export-plane", o->export_plane,
+                  "xy, or xz to put the simulation's y on z (Blender is Z-up); default xy");
+  cmd->add_flag("--export-springs", o->export_springs, "vtu: also DIR/springs_NNNNNN.vtu");
+  cmd->add_option("--dump", o->dump_dir,
+                  "Write particle CSV snapshots into DIR (= --export DIR --export-format csv)");
+  cmd->add_option("--dump-every", o->dump_every,
+                  "Simulated seconds between snapshots (= --export-fps 1/S)");
   cmd->add_option("--save", o->save, "Save the whole state to FILE at the end");
   cmd->add_option("--load", o->load, "Continue from a state saved with --save");
   cmd->add_flag("--quiet", o->quiet, "No progress and no summary");

@@ -28,6 +28,8 @@ void write_report(const std::string& path, const World& world, const std::vector
   r["sim_time"] = world.time();
   r["wall_seconds"] = summary.wall_seconds;
   r["threads"] = summary.threads;
+  if (summary.export_frames >= 0)
+    r["export"] = {{"frames", summary.export_frames}, {"seconds", summary.export_seconds}};
   r["particles"] = st.particles;
   r["springs"] = world.spring_count();
   r["substeps_last_step"] = world.last_substeps();

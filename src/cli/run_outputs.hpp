@@ -19,6 +19,8 @@ std::string hex_hash(uint64_t hash);
 struct RunSummary {
   double wall_seconds = 0;
   int threads = 1;
+  int export_frames = -1;     // with --export or --dump; -1 when there was none
+  double export_seconds = 0;  // the wall time of writing them, within wall_seconds
 };
 void write_report(const std::string& path, const World& world, const std::vector<int>& materials,
                   const RunSummary& summary);

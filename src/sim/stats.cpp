@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "neighbour_grid.hpp"
+#include "world_state.hpp"
 
 namespace ooze {
 
@@ -14,31 +15,39 @@ std::vector<float> kernel_densities(const World& world, std::vector<int>* neighb
   const float h = set.h, h2 = h * h;
   detail::NeighbourGrid grid;
   grid.configure(set.width, set.height, h);
+  ThreadPool& pool = *world.state().pool;
   std::vector<uint32_t> order;
-  grid.sort(world.x(), world.y(), n, order);
+  grid.sort(world.x(), world.y(), n, order, &pool);
   std::vector<float> sx(n), sy(n);
-  for (size_t k = 0; k < n; ++k) {
-    sx[k] = world.x()[order[k]];
-    sy[k] = world.y()[order[k]];
-  }
+  pool.parallel_for(0, n, 16384, [&](size_t first, size_t last) {
+    for (size_t k = first; k < last; ++k) {
+      sx[k] = world.x()[order[k]];
+      sy[k] = world.y()[order[k]];
+    }
+  });
   std::vector<float> rho(n, 0.0f);
   if (neighbour_counts) neighbour_counts->assign(n, 0);
-  for (size_t k = 0; k < n; ++k) {
-    float sum = 0;
-    int count = 0;
-    grid.for_each_neighbour_range(grid.particle_cell(k), [&](uint32_t begin, uint32_t end) {
-      for (uint32_t j = begin; j < end; ++j) {
-        if (j == k) continue;
-        const float dx = sx[j] - sx[k], dy = sy[j] - sy[k], r2 = dx * dx + dy * dy;
-        if (r2 >= h2) continue;
-        const float a = 1.0f - std::sqrt(r2) / h;
-        sum += a * a;
-        ++count;
-      }
-    });
-    rho[order[k]] = sum;
-    if (neighbour_counts) (*neighbour_counts)[order[k]] = count;
-  }
+  // Each particle's sum is its own, in a fixed order: the same for any thread
+  // count (the exports call this every frame).
+  std::vector<int>* counts = neighbour_counts;
+  pool.parallel_for(0, n, 2048, [&](size_t first, size_t last) {
+    for (size_t k = first; k < last; ++k) {
+      float sum = 0;
+      int count = 0;
+      grid.for_each_neighbour_range(grid.particle_cell(k), [&](uint32_t begin, uint32_t end) {
+        for (uint32_t j = begin; j < end; ++j) {
+          if (j == k) continue;
+          const float dx = sx[j] - sx[k], dy = sy[j] - sy[k], r2 = dx * dx + dy * dy;
+          if (r2 >= h2) continue;
+          const float a = 1.0f - std::sqrt(r2) / h;
+          sum += a * a;
+          ++count;
+        }
+      });
+      rho[order[k]] = sum;
+      if (counts) (*counts)[order[k]] = count;
+    }
+  });
   return rho;
 }
 
