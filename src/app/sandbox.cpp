@@ -145,22 +145,15 @@ void Sandbox::set_gravity(Vec2 g) {
 void Sandbox::spawn_body(bool circle, Vec2 at) {
   // The panel's values are checked as a scene's are: a refused one is a
   // message, never an exception on the simulation thread.
-  const float size = panel_.body_size, density = panel_.body_density;
-  BodyDef probe;
-  probe.shape = circle ? BodyDef::Shape::kCircle : BodyDef::Shape::kBox;
-  probe.half_extents = {0.5f * size, 0.5f * size};
-  probe.radius = 0.5f * size;
-  probe.density = density;
-  if (const std::string problem = body_problem(probe); !problem.empty()) {
+  std::string problem;
+  const BodyDef b = dropped_body(circle, at, panel_.body_size, panel_.body_density,
+                                 {snapshot_.width, snapshot_.height}, status_.bodies, &problem);
+  if (!problem.empty()) {
     panel_.message = "cannot drop the body: " + problem;
     action(circle ? "circle refused" : "box refused");
     return;
   }
-  action(circle ? "body circle" : "body box", sim_->post([circle, at, size, density](World& w) {
-    std::string problem;
-    const BodyDef b = dropped_body(w, circle, at, size, density, &problem);
-    if (problem.empty()) w.add_body(b);
-  }));
+  action(circle ? "body circle" : "body box", sim_->post([b](World& w) { w.add_body(b); }));
 }
 
 void Sandbox::save_scene_file(const std::string& path) {

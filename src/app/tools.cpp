@@ -57,18 +57,17 @@ BodyGrab grab_at(const World& world, Vec2 point) {
   return g;
 }
 
-BodyDef dropped_body(const World& world, bool circle, Vec2 at, float size, float density,
+BodyDef dropped_body(bool circle, Vec2 at, float size, float density, Vec2 domain, size_t bodies,
                      std::string* problem) {
   BodyDef b;
   b.shape = circle ? BodyDef::Shape::kCircle : BodyDef::Shape::kBox;
   b.half_extents = {0.5f * size, 0.5f * size};
   b.radius = 0.5f * size;
   b.density = density;
-  const WorldSettings& set = world.settings();
   const float half = 0.5f * size + 0.01f;
-  b.position = {std::clamp(at.x, half, std::max(half, set.width - half)),
-                std::clamp(at.y, half, std::max(half, set.height - half))};
-  b.name = (circle ? "circle" : "box") + std::to_string(world.bodies().size());
+  b.position = {std::clamp(at.x, half, std::max(half, domain.x - half)),
+                std::clamp(at.y, half, std::max(half, domain.y - half))};
+  b.name = (circle ? "circle" : "box") + std::to_string(bodies);
   *problem = body_problem(b);
   return b;
 }

@@ -24,9 +24,10 @@ UserForce push_force(Vec2 center, float brush_radius);
 // A mouse joint on the body under the point; inactive when there is none.
 BodyGrab grab_at(const World& world, Vec2 point);
 
-// A box or circle of the given size (m) and density dropped at a point,
-// kept inside the domain. Its problem, if any, is in *problem (body_problem).
-BodyDef dropped_body(const World& world, bool circle, Vec2 at, float size, float density,
+// A box or circle of the given size (m) and density dropped at a point, kept
+// inside a domain of the given size, named after how many bodies there are.
+// Its problem, if any, is in *problem (body_problem).
+BodyDef dropped_body(bool circle, Vec2 at, float size, float density, Vec2 domain, size_t bodies,
                      std::string* problem);
 
 // The drag's velocity, capped at kMaxEmitSpeed: what emitted particles are thrown with.

@@ -199,13 +199,12 @@ void write_particles_vtu(const std::string& path, const FrameData& f, double tim
 
 // The bodies' outlines as polygons, each with the body's name.
 void write_bodies_vtu(const std::string& path, const World& world, ExportPlane plane) {
-  render::Snapshot snapshot;
-  render::take_snapshot(world, {}, &snapshot);
+  const std::vector<render::ShapeOutline> outlines = render::body_outlines(world);
   std::vector<float> points;
   std::vector<int32_t> connectivity, offsets;
   std::vector<std::string> names;
-  for (size_t k = 0; k < snapshot.bodies.size(); ++k) {
-    for (const Vec2 p : snapshot.bodies[k].points) {
+  for (size_t k = 0; k < outlines.size(); ++k) {
+    for (const Vec2 p : outlines[k].points) {
       connectivity.push_back(static_cast<int32_t>(points.size() / 3));
       put(points, plane, p.x, p.y);
     }
@@ -219,13 +218,9 @@ void write_bodies_vtu(const std::string& path, const World& world, ExportPlane p
 
 // The springs, each a line between its two particles.
 void write_springs_vtu(const std::string& path, const World& world, ExportPlane plane) {
-  render::Snapshot snapshot;
-  render::SnapshotOptions options;
-  options.springs = true;
-  render::take_snapshot(world, options, &snapshot);
   std::vector<float> points;
   std::vector<int32_t> connectivity, offsets;
-  for (const Vec2 p : snapshot.spring_ends) {
+  for (const Vec2 p : render::spring_end_points(world)) {
     connectivity.push_back(static_cast<int32_t>(points.size() / 3));
     put(points, plane, p.x, p.y);
     if (connectivity.size() % 2 == 0) offsets.push_back(static_cast<int32_t>(connectivity.size()));

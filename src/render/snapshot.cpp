@@ -35,6 +35,47 @@ ShapeOutline circle_outline(Vec2 center, float radius, float angle) {
 
 }  // namespace
 
+std::vector<Vec2> spring_end_points(const World& world) {
+  std::vector<Vec2> ends;
+  if (world.spring_count() == 0) return ends;
+  const size_t n = world.particle_count();
+  std::unordered_map<uint32_t, uint32_t> index_of;
+  index_of.reserve(n);
+  for (size_t i = 0; i < n; ++i)
+    index_of[world.id()[i]] = static_cast<uint32_t>(i);
+  for (const auto& spring : world.springs()) {
+    const auto a = index_of.find(spring.a), b = index_of.find(spring.b);
+    if (a == index_of.end() || b == index_of.end()) continue;
+    ends.push_back({world.x()[a->second], world.y()[a->second]});
+    ends.push_back({world.x()[b->second], world.y()[b->second]});
+  }
+  return ends;
+}
+
+std::vector<ShapeOutline> body_outlines(const World& world) {
+  std::vector<ShapeOutline> outlines;
+  for (const BodyState& b : world.bodies()) {
+    ShapeOutline o;
+    switch (b.def.shape) {
+      case BodyDef::Shape::kBox:
+        o = box_outline(b.position, b.def.half_extents, b.angle);
+        break;
+      case BodyDef::Shape::kCircle:
+        o = circle_outline(b.position, b.def.radius, b.angle);
+        break;
+      case BodyDef::Shape::kPolygon:
+        o.center = b.position;
+        for (const Vec2 v : b.def.vertices)
+          o.points.push_back(b.position + rotate(v, b.angle));
+        o.marker = o.points.empty() ? b.position : o.points[0];
+        break;
+    }
+    o.dynamic = b.def.dynamic;
+    outlines.push_back(std::move(o));
+  }
+  return outlines;
+}
+
 void take_snapshot(const World& world, const SnapshotOptions& options, Snapshot* out) {
   Snapshot& s = *out;
   const WorldSettings& set = world.settings();
@@ -63,38 +104,8 @@ void take_snapshot(const World& world, const SnapshotOptions& options, Snapshot*
       d /= rho0;
   }
   s.spring_ends.clear();
-  if (options.springs && world.spring_count() > 0) {
-    std::unordered_map<uint32_t, uint32_t> index_of;
-    index_of.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-      index_of[world.id()[i]] = static_cast<uint32_t>(i);
-    for (const auto& spring : world.springs()) {
-      const auto a = index_of.find(spring.a), b = index_of.find(spring.b);
-      if (a == index_of.end() || b == index_of.end()) continue;
-      s.spring_ends.push_back({s.x[a->second], s.y[a->second]});
-      s.spring_ends.push_back({s.x[b->second], s.y[b->second]});
-    }
-  }
-  s.bodies.clear();
-  for (const BodyState& b : world.bodies()) {
-    ShapeOutline o;
-    switch (b.def.shape) {
-      case BodyDef::Shape::kBox:
-        o = box_outline(b.position, b.def.half_extents, b.angle);
-        break;
-      case BodyDef::Shape::kCircle:
-        o = circle_outline(b.position, b.def.radius, b.angle);
-        break;
-      case BodyDef::Shape::kPolygon:
-        o.center = b.position;
-        for (const Vec2 v : b.def.vertices)
-          o.points.push_back(b.position + rotate(v, b.angle));
-        o.marker = o.points.empty() ? b.position : o.points[0];
-        break;
-    }
-    o.dynamic = b.def.dynamic;
-    s.bodies.push_back(std::move(o));
-  }
+  if (options.springs) s.spring_ends = spring_end_points(world);
+  s.bodies = body_outlines(world);
   s.obstacles.clear();
   for (const Obstacle& ob : world.obstacles()) {
     ShapeOutline o;

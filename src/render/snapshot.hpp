@@ -49,4 +49,9 @@ struct SnapshotOptions {
 // Copies what the renderer needs. Densities cost a neighbour pass; springs a map of ids.
 void take_snapshot(const World& world, const SnapshotOptions& options, Snapshot* out);
 
+// The parts of a snapshot on their own (the frame export writes them):
+// each body's outline, and each spring's two end points, in pairs.
+std::vector<ShapeOutline> body_outlines(const World& world);
+std::vector<Vec2> spring_end_points(const World& world);
+
 }  // namespace ooze::render

@@ -147,7 +147,9 @@ void WebWorld::release() {
 
 std::string WebWorld::drop_body(bool circle, float x, float y, float size, float density) {
   std::string problem;
-  const BodyDef b = app::dropped_body(*world_, circle, {x, y}, size, density, &problem);
+  const WorldSettings& set = world_->settings();
+  const BodyDef b = app::dropped_body(circle, {x, y}, size, density, {set.width, set.height},
+                                      world_->bodies().size(), &problem);
   if (!problem.empty()) return "cannot drop the body: " + problem;
   world_->add_body(b);
   return "";

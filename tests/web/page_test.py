@@ -206,8 +206,9 @@ def run(web_dir, ooze_binary, screenshot, failures):
         node = browser.send("DOM.querySelector", nodeId=document["root"]["nodeId"],
                             selector="#scene-file")
         browser.send("DOM.setFileInputFiles", files=[bad], nodeId=node["nodeId"])
-        shown = wait_for("the scene's error message", lambda: (lambda text: text if "bad_scene.json" in text else "")(
-            browser.evaluate("document.getElementById('message').textContent")), 10)
+        message = lambda: browser.evaluate("document.getElementById('message').textContent")
+        wait_for("the scene's error message", lambda: "bad_scene.json" in message(), 10)
+        shown = message()
         check(expected != "" and shown.strip() == expected,
               f"a bad scene file shows `ooze check`'s messages:\n{shown.strip()}", failures)
         check(particle_count(browser) > count,
