@@ -15,6 +15,7 @@ option(OOZE_CHECK_INVARIANTS "Check the world's invariants after every substep (
 option(OOZE_NATIVE "Optimise the whole library for the build machine's CPU (-march=native), without runtime dispatch" OFF)
 option(OOZE_DISPATCH "On x86-64, build the pair kernels for AVX2 and AVX-512 too, chosen at run time" ON)
 option(OOZE_WERROR "Treat the project's warnings as errors (CI)" OFF)
+option(OOZE_BUILD_PYTHON "Build the Python module (pybind11, python/)" ON)
 option(OOZE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
@@ -210,6 +211,9 @@ target_include_directories(ooze_app PUBLIC src)
 target_link_libraries(ooze_app PUBLIC ooze_render ooze_scene PkgConfig::SDL2
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(ooze_app PRIVATE ${OOZE_WARNINGS})
+# The Python module (python/) is a shared object that links these in.
+set_target_properties(ooze_imgui_backends ooze_render ooze_app PROPERTIES
+  POSITION_INDEPENDENT_CODE ON)
 
 # The command-line tool.
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
@@ -219,6 +223,28 @@ target_include_directories(ooze PRIVATE ${CLI11_INCLUDE_DIR} src)
 target_link_libraries(ooze PRIVATE ooze_app ooze_scene ooze_sim ooze_render nlohmann_json::nlohmann_json)
 target_compile_options(ooze PRIVATE ${OOZE_WARNINGS})
 set_target_properties(ooze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python module (python/): Debian's pybind11-dev and python3-dev.
+set(OOZE_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/ooze)
+set(OOZE_HAVE_PYTHON OFF)
+if(OOZE_BUILD_PYTHON AND (OOZE_SANITIZE OR OOZE_FUZZ))
+  message(STATUS "No Python module under the sanitizers: it could not load into python3")
+elseif(OOZE_BUILD_PYTHON)
+  # Debian's own interpreter, whose packages (python3-numpy, python3-pytest)
+  # the module and its tests use, before any other python3 on the PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(OOZE_HAVE_PYTHON ON)
+    add_subdirectory(python)
+  else()
+    message(WARNING "No pybind11 or Python headers (Debian pybind11-dev python3-dev): "
+                    "no Python module")
+  endif()
+endif()
 
 if(OOZE_BUILD_TESTS)
   enable_testing()

@@ -84,3 +84,29 @@ if(OOZE_PYTHON3)
   # The sandbox test starts an X server: one at a time, and not beside the render test's load.
   set_tests_properties(Gui.SandboxUnderXvfb PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# The Python module (python/), with pytest: one test per file. Not in the
+# sanitizer build, which builds no module (a sanitized extension cannot load
+# into an unsanitized interpreter).
+if(OOZE_HAVE_PYTHON)
+  foreach(area scenes world views threads install)
+    string(SUBSTRING ${area} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${area} 1 -1 rest)
+    add_test(NAME Python.${first}${rest}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
+    set_tests_properties(Python.${first}${rest} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OOZE_CLI=$<TARGET_FILE:ooze>;OOZE_BUILD_DIR=${PROJECT_BINARY_DIR};OOZE_CMAKE=${CMAKE_COMMAND};OOZE_PYTHON_INSTALL_DIR=${OOZE_PYTHON_INSTALL_DIR}")
+  endforeach()
+  # Its timing checks want the cores to themselves.
+  set_tests_properties(Python.Threads PROPERTIES RUN_SERIAL TRUE)
+endif()
+if(OOZE_HAVE_PYTHON)
+  # docs/PYTHON.md's tutorial runs as written (shorter).
+  add_test(NAME Python.TutorialSweepRuns
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/viscosity_sweep.py
+                   --seconds 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/python_viscosity_sweep.png)
+  set_tests_properties(Python.TutorialSweepRuns PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

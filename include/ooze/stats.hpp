@@ -43,4 +43,8 @@ WorldStats compute_stats(const World& world, const std::vector<int>& materials =
 std::vector<float> kernel_densities(const World& world,
                                     std::vector<int>* neighbour_counts = nullptr);
 
+// Each particle's density in kg/m^3: its material's density scaled by
+// rho_i / rho0, in the world's current particle order (what the exports write).
+std::vector<float> mass_densities(const World& world);
+
 }  // namespace ooze

@@ -134,6 +134,14 @@ class World {
   void set_particle_cap(int64_t cap);
   void set_threads(int threads);  // 0 = all hardware threads
   int threads() const;
+  // For readers that hold pointers to the particle arrays across steps (the
+  // Python module's NumPy views). The arrays trade buffers every substep, and
+  // an array that outgrows its buffer moves to a bigger one; while this is
+  // on, such an outgrown buffer is kept, not freed, until
+  // release_replaced_buffers(). A held pointer then always reads memory the
+  // world owns, though after a step not necessarily the current state.
+  void keep_replaced_buffers(bool keep);
+  void release_replaced_buffers();
 
   // Adds particles now (respecting the cap); returns how many were added.
   size_t add_particles(const std::vector<ParticleInit>& particles);

@@ -49,8 +49,7 @@ void put(std::vector<float>& out, ExportPlane plane, float a, float b) {
 FrameData frame_data(const World& world, ExportPlane plane) {
   FrameData f;
   const size_t n = world.particle_count();
-  const std::vector<float> rho = kernel_densities(world);
-  const float rho0 = world.rest_kernel_density();
+  f.density = mass_densities(world);
   for (const Material& m : world.materials())
     f.material_names.push_back(m.name);
   f.points.reserve(3 * n);
@@ -61,7 +60,6 @@ FrameData frame_data(const World& world, ExportPlane plane) {
     put(f.velocity, plane, world.vx()[i], world.vy()[i]);
     f.id.push_back(world.id()[i]);
     f.material.push_back(m);
-    f.density.push_back(world.materials()[m].density * rho[i] / rho0);
     f.speed.push_back(std::sqrt(world.vx()[i] * world.vx()[i] + world.vy()[i] * world.vy()[i]));
   }
   return f;

@@ -1,8 +1,5 @@
 // ooze render: a scene rendered off-screen, with no window and no display, to
 // an MP4 (through the ffmpeg program) or to PNG frames.
-#include <imgui.h>
-#include <imgui_impl_opengl3.h>
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -11,15 +8,11 @@
 #include <iostream>
 #include <memory>
 
-#include "app/xvfb_context.hpp"
+#include "app/offscreen_renderer.hpp"
 #include "cli/commands.hpp"
 #include "cli/run_outputs.hpp"
 #include "cli/scene_loading.hpp"
-#include "render/headless_context.hpp"
 #include "render/image_output.hpp"
-#include "render/overlay.hpp"
-#include "render/renderer.hpp"
-#include "render/snapshot.hpp"
 #include "thread_flag.hpp"
 
 namespace ooze::cli {
@@ -38,41 +31,6 @@ struct RenderOptions {
   bool quiet = false;
 };
 
-bool parse_view(const std::string& name, render::ViewOptions* view) {
-  *view = render::ViewOptions{};
-  if (name == "surface") return true;
-  if (name == "particles") {
-    view->surface = false;
-    view->particles = true;
-    return true;
-  }
-  if (name == "density") {
-    view->density = true;
-    return true;
-  }
-  if (name == "velocity") {
-    view->velocity = true;
-    return true;
-  }
-  return false;
-}
-
-// ImGui draws the legends; with no platform backend it only needs a size and a clock.
-struct OverlayContext {
-  OverlayContext(int width, int height) {
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-  }
-  ~OverlayContext() {
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui::DestroyContext();
-  }
-};
-
 int render(const RenderOptions& o) {
   const char* cmd = "ooze render";
   int width = 0, height = 0;
@@ -86,7 +44,7 @@ int render(const RenderOptions& o) {
     return kExitBadInput;
   }
   if (!parse_size(o.size, cmd, &width, &height)) return kExitBadInput;
-  if (!parse_view(o.view, &view)) {
+  if (!app::view_from_name(o.view, &view)) {
     std::cerr << cmd << ": --view must be surface, particles, density or velocity, got \"" << o.view
               << "\"\n";
     return kExitBadInput;
@@ -112,31 +70,19 @@ int render(const RenderOptions& o) {
   if (!loaded) return kExitBadInput;
   World& world = loaded->world;
 
-  // EGL first (no display at all); where it is missing, an Xvfb of our own.
-  // OOZE_RENDER_NO_EGL=1 skips EGL, so that the fallback can be tested.
-  std::string error, fallback_error;
-  std::unique_ptr<render::HeadlessContext> context;
-  std::unique_ptr<app::XvfbContext> xvfb;
-  const char* no_egl = std::getenv("OOZE_RENDER_NO_EGL");
-  if (!no_egl || std::string(no_egl) != "1")
-    context = render::HeadlessContext::create(&error);
-  else
-    error = "skipped (OOZE_RENDER_NO_EGL=1)";
-  if (!context) {
-    xvfb = app::XvfbContext::create(&fallback_error);
-    if (!xvfb) {
-      std::cerr << cmd << ": cannot create an off-screen OpenGL 3.3 context: EGL: " << error
-                << "; Xvfb: " << fallback_error << "\n";
-      return kExitRunFailed;
-    }
-    if (!o.quiet)
-      std::fprintf(stderr, "%s: EGL: %s; rendering on our own Xvfb %s\n", cmd, error.c_str(),
-                   xvfb->display().c_str());
-  }
+  std::string error, note;
+  std::unique_ptr<app::OffscreenRenderer> renderer;
   try {
-    render::Renderer renderer;
-    render::OffscreenTarget target(width, height);
-    OverlayContext overlay(width, height);
+    renderer = app::OffscreenRenderer::create(width, height, &error, &note);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!renderer) {
+    std::cerr << cmd << ": " << error << "\n";
+    return kExitRunFailed;
+  }
+  if (!o.quiet && !note.empty()) std::fprintf(stderr, "%s: %s\n", cmd, note.c_str());
+  try {
     std::unique_ptr<render::VideoWriter> video;
     if (!o.video.empty())
       video = std::make_unique<render::VideoWriter>(o.video, width, height, o.fps);
@@ -146,8 +92,6 @@ int render(const RenderOptions& o) {
                    loaded->scene.name.c_str(), frames, width, height, o.fps,
                    world.particle_count());
     Progress progress(o.seconds, o.quiet);
-    render::Snapshot snapshot;
-    const render::SnapshotOptions what{view.density, view.springs};
     const double start = world.time();
     for (int f = 0; f < frames; ++f) {
       // Frame f shows the state at start + f / fps.
@@ -161,21 +105,10 @@ int render(const RenderOptions& o) {
         if (video) video->finish();
         return kExitRunFailed;
       }
-      render::take_snapshot(world, what, &snapshot);
-      target.bind();
-      const render::Region region{0, 0, width, height};
-      renderer.draw(snapshot, view, width, height, region);
-      ImGui::GetIO().DeltaTime = 1.0f / o.fps;
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui::NewFrame();
       char caption[128];
       std::snprintf(caption, sizeof caption, "%s  t = %.2f s  %zu particles",
                     loaded->scene.name.c_str(), world.time(), world.particle_count());
-      render::draw_text_block({caption}, region);
-      render::draw_legends(renderer, view, region);
-      ImGui::Render();
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      const std::vector<uint8_t> pixels = render::read_pixels(width, height);
+      const std::vector<uint8_t> pixels = renderer->draw(world, view, {caption}, 1.0f / o.fps);
       if (video) {
         video->add_frame(pixels);
       } else {

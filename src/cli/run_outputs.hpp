@@ -8,20 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "app/run_report.hpp"
 #include "ooze/stats.hpp"
 #include "ooze/world.hpp"
 
 namespace ooze::cli {
 
-std::string hex_hash(uint64_t hash);
+using app::hex_hash;
+using app::RunSummary;
 
-// --report FILE.json
-struct RunSummary {
-  double wall_seconds = 0;
-  int threads = 1;
-  int export_frames = -1;     // with --export or --dump; -1 when there was none
-  double export_seconds = 0;  // the wall time of writing them, within wall_seconds
-};
+// --report FILE.json: app::run_report_json.
 void write_report(const std::string& path, const World& world, const std::vector<int>& materials,
                   const RunSummary& summary);
 

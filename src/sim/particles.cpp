@@ -1,10 +1,39 @@
 #include "particles.hpp"
 
+#include <algorithm>
+
 #include "ooze/thread_pool.hpp"
 
 namespace ooze::detail {
 
+// Makes room for n elements in v. Growing past the capacity moves the
+// elements to new storage; with a keeper, the old storage goes to it instead
+// of being freed, so a view of it stays readable (World::keep_replaced_buffers).
+template <class T>
+static void make_room(std::vector<T>& v, size_t n, ReplacedBuffers* keeper) {
+  if (n <= v.capacity() || !keeper) return;
+  std::vector<T> bigger;
+  bigger.reserve(std::max(n, 2 * v.capacity()));
+  bigger.assign(v.begin(), v.end());
+  keeper->push_back(std::make_shared<std::vector<T>>(std::move(v)));
+  v = std::move(bigger);
+}
+
+void Particles::make_room_for(size_t n) {
+  make_room(x, n, replaced);
+  make_room(y, n, replaced);
+  make_room(vx, n, replaced);
+  make_room(vy, n, replaced);
+  make_room(px, n, replaced);
+  make_room(py, n, replaced);
+  make_room(material, n, replaced);
+  make_room(id, n, replaced);
+  make_room(life, n, replaced);
+  make_room(newborn, n, replaced);
+}
+
 void Particles::resize(size_t n) {
+  make_room_for(n);
   x.resize(n);
   y.resize(n);
   vx.resize(n);
@@ -18,6 +47,7 @@ void Particles::resize(size_t n) {
 }
 
 void Particles::reserve(size_t n) {
+  make_room_for(n);
   x.reserve(n);
   y.reserve(n);
   vx.reserve(n);
@@ -32,6 +62,7 @@ void Particles::reserve(size_t n) {
 
 void Particles::push_back(float x0, float y0, float vx0, float vy0, uint16_t mat, uint32_t pid,
                           float life0) {
+  make_room_for(size() + 1);
   x.push_back(x0);
   y.push_back(y0);
   vx.push_back(vx0);
@@ -75,6 +106,7 @@ static void gather_into(const std::vector<T>& a, std::vector<T>& out,
 void Particles::permute(const std::vector<uint32_t>& order, Particles& scratch, ThreadPool* pool) {
   // px and py are not moved: predict_positions sets them before anything reads
   // them, so between substeps they are dead (a fifth of the sort's traffic).
+  scratch.make_room_for(size());
   scratch.x.resize(size());
   scratch.y.resize(size());
   scratch.vx.resize(size());

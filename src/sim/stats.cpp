@@ -132,4 +132,12 @@ WorldStats compute_stats(const World& world, const std::vector<int>& wanted) {
   return st;
 }
 
+std::vector<float> mass_densities(const World& world) {
+  std::vector<float> rho = kernel_densities(world);
+  const float rho0 = world.rest_kernel_density();
+  for (size_t i = 0; i < rho.size(); ++i)
+    rho[i] = world.materials()[world.material_index()[i]].density * rho[i] / rho0;
+  return rho;
+}
+
 }  // namespace ooze

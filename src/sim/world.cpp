@@ -678,6 +678,14 @@ void World::set_threads(int threads) {
   state_->pool = std::make_unique<ThreadPool>(threads);
   state_->threads = state_->pool->size();
 }
+void World::keep_replaced_buffers(bool keep) {
+  detail::ReplacedBuffers* keeper = keep ? &state_->replaced_buffers : nullptr;
+  state_->p.replaced = keeper;
+  state_->scratch.replaced = keeper;
+}
+void World::release_replaced_buffers() {
+  state_->replaced_buffers.clear();
+}
 std::vector<int> World::materials_in_use() const {
   return detail::material_indices_in_use(*state_);
 }

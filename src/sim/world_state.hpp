@@ -245,6 +245,8 @@ struct WorldState : WorldDefinition, DynamicState, RunContext, DerivedConstants,
   size_t nmat() const { return materials.size(); }
   float pair_cohesion(int a, int b) const { return cohesion[a * nmat() + b]; }
   ThreadPool& threads_pool() { return *pool; }
+  // Storage the particle arrays outgrew while World::keep_replaced_buffers is on.
+  ReplacedBuffers replaced_buffers;
 };
 
 // What the passes over neighbours read: the particles in the order the grid
