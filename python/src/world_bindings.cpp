@@ -204,7 +204,10 @@ py::object stats_of(WorldHandle& h) {
   return py::module_::import("json").attr("loads")(text);
 }
 
+void check_threads(int threads);
+
 std::unique_ptr<WorldHandle> load_world(const std::string& path, int threads) {
+  check_threads(threads);
   try {
     World world = World::load_file(path);
     world.set_threads(threads);
