@@ -240,6 +240,11 @@ elseif(OOZE_BUILD_PYTHON)
   if(Python3_FOUND AND pybind11_FOUND)
     set(OOZE_HAVE_PYTHON ON)
     add_subdirectory(python)
+    # `ooze dataset` runs the module's generator (src/cli/dataset_command.cpp).
+    target_compile_definitions(ooze PRIVATE
+      "OOZE_PYTHON_EXECUTABLE=\"${Python3_EXECUTABLE}\""
+      "OOZE_PYTHON_BUILD_DIR=\"${CMAKE_BINARY_DIR}/python\""
+      "OOZE_PYTHON_INSTALL_DIR=\"${CMAKE_INSTALL_PREFIX}/${OOZE_PYTHON_INSTALL_DIR}\"")
   else()
     message(WARNING "No pybind11 or Python headers (Debian pybind11-dev python3-dev): "
                     "no Python module")

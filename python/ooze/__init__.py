@@ -10,6 +10,7 @@ docs/PYTHON.md is the tutorial; help(ooze.World) lists everything.
 """
 
 from ._core import (
+    DatasetSpec,
     Scene,
     SceneError,
     SceneIssue,
@@ -21,6 +22,7 @@ from ._core import (
 )
 
 __all__ = [
+    "DatasetSpec",
     "Scene",
     "SceneError",
     "SceneIssue",
@@ -30,3 +32,12 @@ __all__ = [
     "builtin_scenes",
     "load_scene",
 ]
+
+
+def __getattr__(name):
+    # ooze.dataset on first use, so that `python3 -m ooze.dataset` runs it fresh.
+    if name == "dataset":
+        import importlib
+
+        return importlib.import_module(".dataset", __name__)
+    raise AttributeError(f"module 'ooze' has no attribute {name!r}")

@@ -2,6 +2,7 @@
 // re-exports it). docs/PYTHON.md is its tutorial.
 #include <pybind11/pybind11.h>
 
+#include "dataset_bindings.hpp"
 #include "scene_bindings.hpp"
 #include "world_bindings.hpp"
 
@@ -11,4 +12,5 @@ PYBIND11_MODULE(_core, m) {
       "from Python.";
   ooze::python::bind_scenes(m);
   ooze::python::bind_world(m);
+  ooze::python::bind_datasets(m);
 }

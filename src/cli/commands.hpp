@@ -23,5 +23,6 @@ Runner add_scenes_command(CLI::App& app);
 Runner add_render_command(CLI::App& app);
 Runner add_view_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);
+Runner add_dataset_command(CLI::App& app);
 
 }  // namespace ooze::cli

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   add(ooze::cli::add_render_command, "render");
   add(ooze::cli::add_view_command, "view");
   add(ooze::cli::add_bench_command, "bench");
+  add(ooze::cli::add_dataset_command, "dataset");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -124,26 +124,37 @@ void refuse_nul_bytes(const std::string& text, const std::string& origin) {
 
 }  // namespace
 
-Scene parse_scene(const std::string& json_text, const std::string& origin,
-                  const std::vector<std::string>& overrides) {
+namespace scene_impl {
+
+Json parse_json_document(const std::string& json_text, const std::string& origin) {
   refuse_nul_bytes(json_text, origin);
-  Json doc;
   try {
-    doc = Json::parse(json_text);
+    return Json::parse(json_text);
   } catch (const Json::exception& e) {
     throw SceneLoadError({syntax_issue(json_text, origin, e.what())});
   }
-  const scene_impl::JsonLocator locator(json_text);
-  scene_impl::IssueLog log(origin, &locator);
+}
+
+void log_duplicate_keys(const JsonLocator& locator, const std::string& origin, IssueLog& log) {
   for (const auto& d : locator.duplicate_keys()) {
     SceneIssue issue;
     issue.origin = origin;
     issue.line = d.position.line;
     issue.column = d.position.column;
-    issue.path = scene_impl::parent_path(d.path);
+    issue.path = parent_path(d.path);
     issue.message = "duplicate key \"" + d.key + "\" (only one of them would be used)";
     log.add(std::move(issue));
   }
+}
+
+}  // namespace scene_impl
+
+Scene parse_scene(const std::string& json_text, const std::string& origin,
+                  const std::vector<std::string>& overrides) {
+  Json doc = scene_impl::parse_json_document(json_text, origin);
+  const scene_impl::JsonLocator locator(json_text);
+  scene_impl::IssueLog log(origin, &locator);
+  scene_impl::log_duplicate_keys(locator, origin, log);
   scene_impl::apply_overrides(doc, overrides, log);
   Scene scene = scene_impl::read_scene(doc, default_name(origin), log);
   if (!log.empty()) log.throw_all();

@@ -17,6 +17,12 @@ namespace ooze::scene_impl {
 // read_material_fields refuses what lies between.
 Range scene_range(ParameterRange range);
 
+// JSON text parsed strictly: a NUL byte or a syntax error throws a
+// SceneLoadError with its line and column (scene_loader.cpp).
+Json parse_json_document(const std::string& json_text, const std::string& origin);
+// Every duplicate key the locator found, as an issue at its second occurrence.
+void log_duplicate_keys(const JsonLocator& locator, const std::string& origin, IssueLog& log);
+
 // Reads doc into a Scene, recording every problem in log. The result is only
 // meaningful when log stays empty (then config.particles is filled too).
 // default_name is used when the document has no "name".
