@@ -14,7 +14,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri
   ffmpeg xvfb xauth xdotool python3 dpkg-dev
   chromium python3-websocket nodejs python3-vtk9 python3-meshio python3-numpy
-  pybind11-dev python3-dev python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-pytest python3-matplotlib python3-h5py python3-distributed
 )
 
 "$(dirname "$0")/apt-install.sh" "${packages[@]}"

@@ -89,7 +89,7 @@ endif()
 # sanitizer build, which builds no module (a sanitized extension cannot load
 # into an unsanitized interpreter).
 if(OOZE_HAVE_PYTHON)
-  foreach(area scenes world views threads install)
+  foreach(area scenes world views threads install dataset dask)
     string(SUBSTRING ${area} 0 1 first)
     string(TOUPPER ${first} first)
     string(SUBSTRING ${area} 1 -1 rest)
@@ -99,8 +99,8 @@ if(OOZE_HAVE_PYTHON)
     set_tests_properties(Python.${first}${rest} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OOZE_CLI=$<TARGET_FILE:ooze>;OOZE_BUILD_DIR=${PROJECT_BINARY_DIR};OOZE_CMAKE=${CMAKE_COMMAND};OOZE_PYTHON_INSTALL_DIR=${OOZE_PYTHON_INSTALL_DIR}")
   endforeach()
-  # Its timing checks want the cores to themselves.
-  set_tests_properties(Python.Threads PROPERTIES RUN_SERIAL TRUE)
+  # Timing checks, and a cluster of worker processes: the cores to themselves.
+  set_tests_properties(Python.Threads Python.Dask PROPERTIES RUN_SERIAL TRUE)
 endif()
 if(OOZE_HAVE_PYTHON)
   # docs/PYTHON.md's tutorial runs as written (shorter).

@@ -63,6 +63,7 @@ struct DatasetSpec {
   std::string format;  // "lagrangebench" or "gns"
   bool boundary_particles = false;
   bool normalise = false;
+  bool material_property = false;  // gns: each particle's density over water's as a feature
   // The particle type of each material of base.config.materials (index) and
   // of boundary particles: the table of the graph-network datasets.
   std::vector<int> material_types;

@@ -67,8 +67,9 @@ def _body_points(local, body):
 def simulate(spec, split, index, threads=1):
     """Runs one trajectory and returns its arrays: position (T x N x 2
     float32, fluid particles in id order, then boundary particles),
-    particle_type (N int64), gravity (T x 2 float32, the gravity of each frame)
-    and fluid (how many of the N are fluid)."""
+    particle_type (N int64), material (N int64, -1 for boundary particles),
+    gravity (T x 2 float32, the gravity of each frame) and fluid (how many of
+    the N are fluid)."""
     world = World(spec.trajectory_scene(split, index), threads=threads)
     initial = world.gravity
     fluid_types = np.asarray(spec.material_types, dtype=np.int64)
@@ -82,6 +83,10 @@ def simulate(spec, split, index, threads=1):
     types = np.concatenate([fluid_types[ids["materials"]],
                             np.full(len(fixed), wall_type, np.int64)]
                            + [np.full(len(p), body_type, np.int64) for p in body_local])
+    # Ooze's material of each particle (-1 for boundary particles): the layouts'
+    # types cannot tell water from oil, this can.
+    material = np.concatenate([ids["materials"].astype(np.int64),
+                               np.full(len(types) - n_fluid, -1, np.int64)])
     position = np.empty((spec.frames, len(types), 2), np.float32)
     gravity = np.empty((spec.frames, 2), np.float32)
     for frame in range(spec.frames):
@@ -99,8 +104,8 @@ def simulate(spec, split, index, threads=1):
     world.close()
     if spec.normalise:
         position = _normalised(spec, position)
-    return {"position": position, "particle_type": types, "gravity": gravity,
-            "fluid": np.int64(n_fluid)}
+    return {"position": position, "particle_type": types, "material": material,
+            "gravity": gravity, "fluid": np.int64(n_fluid)}
 
 
 def _scale(spec):
@@ -218,7 +223,17 @@ def _write_lagrangebench(spec, out, split, count):
             group.create_dataset("position", data=shard["position"], track_times=False)
             group.create_dataset("particle_type", data=shard["particle_type"],
                                  track_times=False)
+            # Read by nothing in LagrangeBench: Ooze's material per particle.
+            group.create_dataset("material", data=shard["material"], track_times=False)
     os.replace(tmp, path)
+
+
+def _material_property(spec, shard):
+    """Each particle's density over water's (0 for boundary particles): the
+    optional third element of a graph-network trajectory."""
+    densities = np.asarray(spec.material_densities, dtype=np.float64) / 1000.0
+    m = shard["material"]
+    return np.where(m >= 0, densities[np.maximum(m, 0)], 0.0)
 
 
 def _write_gns(spec, out, split, count, with_context):
@@ -226,7 +241,10 @@ def _write_gns(spec, out, split, count, with_context):
     contexts = {}
     for index in range(count):
         shard = _read_shard(out, split, index)
-        trajectories[index] = (shard["position"], shard["particle_type"])
+        item = (shard["position"], shard["particle_type"])
+        if spec.material_property:
+            item += (_material_property(spec, shard),)
+        trajectories[index] = item
         contexts[f"simulation_trajectory_{index}"] = shard["gravity"]
     write_npz(pathlib.Path(out) / f"{split}.npz", {"gns_data": trajectories})
     if with_context:
@@ -239,6 +257,10 @@ def _metadata(spec, counts, stats, particles_max):
               "default_connectivity_radius": radius, **stats}
     if spec.format == "gns":
         meta = {**common, "sequence_length": spec.frames}
+        if spec.material_property:
+            # gns/learned_simulator.py: 30 node and 3 edge features in 2D, one more
+            # node feature for the material property.
+            meta.update({"nnode_in": 31, "nedge_in": 3, "material_feature_len": 1})
     else:
         meta = {**common, "write_every": spec.write_every,
                 "dx": spec.spacing * _length_scale(spec),

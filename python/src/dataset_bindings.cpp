@@ -137,6 +137,17 @@ void bind_datasets(py::module_& m) {
                     "Whether walls, obstacles and bodies are sampled as particles.")
       .def_readonly("normalise", &DatasetSpec::normalise,
                     "Whether the domain is mapped into [0.1, 0.9]^2.")
+      .def_readonly("material_property", &DatasetSpec::material_property,
+                    "gns: whether each particle's density over water's is a third element.")
+      .def_property_readonly(
+          "material_densities",
+          [](const DatasetSpec& s) {
+            std::vector<float> d;
+            for (const Material& mat : s.base.config.materials)
+              d.push_back(mat.density);
+            return d;
+          },
+          "Each material's density, kg/m^3, by index.")
       .def_readonly("material_types", &DatasetSpec::material_types,
                     "The graph-network particle type of each material, by index.")
       .def_property_readonly(

@@ -268,11 +268,17 @@ void SpecReader::read_output(ObjectReader& top, DatasetSpec& spec) {
   spec.format = "lagrangebench";
   const Json* v = top.get("output");
   if (!v) return;
-  ObjectReader o(values_, *v, "output",
-                 {"format", "boundary_particles", "normalise", "particle_types"});
+  ObjectReader o(
+      values_, *v, "output",
+      {"format", "boundary_particles", "normalise", "material_property", "particle_types"});
   spec.format = o.choice("format", {"lagrangebench", "gns"}).value_or("lagrangebench");
   spec.boundary_particles = o.boolean("boundary_particles").value_or(false);
   spec.normalise = o.boolean("normalise").value_or(false);
+  spec.material_property = o.boolean("material_property").value_or(false);
+  if (spec.material_property && spec.format != "gns")
+    log_.at_value("output.material_property",
+                  "applies to the gns format (LagrangeBench files carry each particle's "
+                  "material as <trajectory>/material)");
   if (const Json* types = o.get("particle_types");
       types && values_.expect_object(*types, "output.particle_types")) {
     for (const auto& [name, value] : types->items()) {
