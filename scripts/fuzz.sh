@@ -5,14 +5,14 @@
 # slower than 10 s or one past 2 GB fails the run, and the input is kept as
 # build-fuzz/<target>_crash-* (or timeout-*, oom-*). New inputs the fuzzer
 # finds go to a scratch directory: the committed corpus does not change.
-# Usage: scripts/fuzz.sh [scene|state ...]
+# Usage: scripts/fuzz.sh [scene|state|dataset ...]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 build="$root/build-fuzz"
 seconds="${OOZE_FUZZ_SECONDS:-30}"
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(scene state)
+[ ${#targets[@]} -eq 0 ] && targets=(scene state dataset)
 
 # The loaders are what is fuzzed: one copy of the pair kernels is enough (OOZE_DISPATCH).
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \

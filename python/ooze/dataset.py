@@ -429,8 +429,10 @@ def generate(spec, out, client=None, threads=1, quiet=False):
         "seconds_per_trajectory": (sum(r["seconds"] for r in made) / len(made)) if made else 0.0,
     }
     if not quiet:
-        print(f"{out}: {summary['trajectories']} trajectories ({summary['resumed']} resumed), "
-              f"{summary['frames']} frames of {summary['particles']} particles in all, "
+        made_count = max(len(made), 1)
+        print(f"{out}: {summary['trajectories']} trajectories ({summary['resumed']} resumed): "
+              f"{summary['frames']} frames, {summary['particles']} particles in all "
+              f"({summary['particles'] / made_count:.0f} a trajectory), "
               f"{summary['bytes'] / 1e6:.1f} MB, {summary['seconds']:.1f} s "
               f"({summary['seconds_per_trajectory']:.2f} s per trajectory)", file=sys.stderr)
     return summary

@@ -281,7 +281,9 @@ void SpecReader::read_output(ObjectReader& top, DatasetSpec& spec) {
                   "material as <trajectory>/material)");
   if (const Json* types = o.get("particle_types");
       types && values_.expect_object(*types, "output.particle_types")) {
-    for (const auto& [name, value] : types->items()) {
+    for (const auto& item : types->items()) {
+      const std::string name = item.key();
+      const Json& value = item.value();
       const std::string path = "output.particle_types." + name;
       const auto& mats = spec.base.config.materials;
       auto it =
