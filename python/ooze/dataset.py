@@ -164,24 +164,32 @@ def _read_shard(out, split, index):
 # --- statistics, as LagrangeBench computes them -----------------------------
 
 
+def _differences(t):
+    x = t["position"][:, : int(t["fluid"])].astype(np.float64)
+    vel = x[1:] - x[:-1]
+    return vel, vel[1:] - vel[:-1]
+
+
 def statistics(trajectories):
     """vel and acc mean and std per component, over the fluid particles:
     velocity x_t - x_{t-1} and acceleration v_t - v_{t-1} per frame (not over
     dt: the models step with dt = 1). Each trajectory's mean over frames and
     particles, averaged over trajectories; the std from the mean squares about
-    that mean, likewise; a std under 1e-7 is 1 (lagrangebench data_gen)."""
-    vel_means, acc_means, vels, accs = [], [], [], []
-    for t in trajectories:
-        x = t["position"][:, : int(t["fluid"])].astype(np.float64)
-        vel = x[1:] - x[:-1]
-        acc = vel[1:] - vel[:-1]
-        vels.append(vel)
-        accs.append(acc)
+    that mean, likewise; a std under 1e-7 is 1 (lagrangebench data_gen).
+    trajectories() gives an iterator over them: two passes, one trajectory in
+    memory at a time."""
+    vel_means, acc_means = [], []
+    for t in trajectories():
+        vel, acc = _differences(t)
         vel_means.append(vel.mean(axis=(0, 1)))
         acc_means.append(acc.mean(axis=(0, 1)))
     vel_mean, acc_mean = np.mean(vel_means, axis=0), np.mean(acc_means, axis=0)
-    vel_std = np.sqrt(np.mean([((v - vel_mean) ** 2).mean(axis=(0, 1)) for v in vels], axis=0))
-    acc_std = np.sqrt(np.mean([((a - acc_mean) ** 2).mean(axis=(0, 1)) for a in accs], axis=0))
+    vel_squares, acc_squares = [], []
+    for t in trajectories():
+        vel, acc = _differences(t)
+        vel_squares.append(((vel - vel_mean) ** 2).mean(axis=(0, 1)))
+        acc_squares.append(((acc - acc_mean) ** 2).mean(axis=(0, 1)))
+    vel_std, acc_std = np.sqrt(np.mean(vel_squares, axis=0)), np.sqrt(np.mean(acc_squares, axis=0))
     vel_std[vel_std < MIN_STD] = 1.0
     acc_std[acc_std < MIN_STD] = 1.0
     return {"vel_mean": vel_mean.tolist(), "vel_std": vel_std.tolist(),
@@ -189,7 +197,7 @@ def statistics(trajectories):
 
 
 def _context_statistics(trajectories):
-    g = np.concatenate([t["gravity"].astype(np.float64) for t in trajectories])
+    g = np.concatenate([t["gravity"].astype(np.float64) for t in trajectories()])
     std = g.std(axis=0)
     std[std < MIN_STD] = 1.0
     return {"context_mean": g.mean(axis=0).tolist(), "context_std": std.tolist()}
@@ -299,12 +307,14 @@ def merge(spec, out):
     checksums.json; the shards are removed once all is written."""
     counts = spec.trajectories
     with_context = bool(spec.gravity_changes)
-    everything = [_read_shard(out, s, k) for s in SPLITS for k in range(counts[s])]
+
+    def everything():
+        return (_read_shard(out, s, k) for s in SPLITS for k in range(counts[s]))
+
     stats = statistics(everything)
     if spec.format == "gns" and with_context:
         stats.update(_context_statistics(everything))
-    particles_max = max(int(t["position"].shape[1]) for t in everything)
-    del everything
+    particles_max = max(int(t["position"].shape[1]) for t in everything())
     for split in SPLITS:
         if spec.format == "gns":
             _write_gns(spec, out, split, counts[split], with_context)
