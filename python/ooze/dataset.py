@@ -20,11 +20,12 @@ import pathlib
 import shutil
 import sys
 import time
+import uuid
 import zipfile
 
 import numpy as np
 
-from ._core import DatasetSpec, SceneError, World, _boundary_samples
+from ._core import DatasetSpec, SceneError, SimulationError, World, _boundary_samples
 
 SPLITS = ("train", "valid", "test")
 SHARDS = ".shards"
@@ -40,13 +41,19 @@ class DatasetError(Exception):
     """A dataset that cannot be generated or verified as asked."""
 
 
+class OutputError(DatasetError):
+    """An --out directory that cannot take this dataset."""
+
+
 # --- one trajectory ---------------------------------------------------------
 
 
-def _gravity_at(spec, t, initial):
+def _gravity_at(spec, t, initial, time_step):
+    """The scheduled gravity at time t; a change counts from the step that
+    starts within half a step of its time (the clock adds up float steps)."""
     gravity = initial
     for start, g in spec.gravity_changes:
-        if t + 1e-9 >= start:
+        if t + 0.5 * time_step >= start:
             gravity = g
     return gravity
 
@@ -72,8 +79,9 @@ def simulate(spec, split, index, threads=1):
     the N are fluid)."""
     world = World(spec.trajectory_scene(split, index), threads=threads)
     initial = world.gravity
+    time_step = spec.dt / spec.write_every
     fluid_types = np.asarray(spec.material_types, dtype=np.int64)
-    ids = world.order_by_id()
+    ids = world.order_by_id(density=False)
     n_fluid = len(ids["ids"])
     fixed, body_local = np.zeros((0, 2), np.float32), []
     if spec.boundary_particles:
@@ -92,15 +100,16 @@ def simulate(spec, split, index, threads=1):
     for frame in range(spec.frames):
         if frame > 0:
             for _ in range(spec.write_every):
-                world.gravity = _gravity_at(spec, world.time, initial)
+                world.gravity = _gravity_at(spec, world.time, initial, time_step)
                 world.step()
-        by_id = world.order_by_id()
+        by_id = world.order_by_id(density=False)
         if len(by_id["ids"]) != n_fluid:
             raise DatasetError(f"{split} trajectory {index}: the particle count changed")
         parts = [by_id["positions"], fixed]
         parts += [_body_points(p, b) for p, b in zip(body_local, world.bodies)]
         position[frame] = np.concatenate(parts)
-        gravity[frame] = world.gravity
+        # The gravity from this frame on: what the next steps feel.
+        gravity[frame] = _gravity_at(spec, world.time, initial, time_step)
     world.close()
     if spec.normalise:
         position = _normalised(spec, position)
@@ -125,13 +134,18 @@ def write_npz(path, arrays):
     give the same bytes (numpy's savez stamps the time). Written to a
     temporary name, then renamed: a file that exists is complete."""
     path = pathlib.Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as z:
-        for name, array in arrays.items():
-            info = zipfile.ZipInfo(name + ".npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.external_attr = 0o644 << 16
-            with z.open(info, "w", force_zip64=True) as f:
-                np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=True)
+    # A name of its own: two runs of one task (a worker Dask gave up on) never
+    # write the same file.
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.{uuid.uuid4().hex}.tmp")
+    with open(tmp, "wb") as raw:
+        with zipfile.ZipFile(raw, "w", compression=zipfile.ZIP_STORED) as z:
+            for name, array in arrays.items():
+                info = zipfile.ZipInfo(name + ".npy", date_time=(1980, 1, 1, 0, 0, 0))
+                info.external_attr = 0o644 << 16
+                with z.open(info, "w", force_zip64=True) as f:
+                    np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=True)
+        raw.flush()
+        os.fsync(raw.fileno())  # on disk before the name says it is complete
     os.replace(tmp, path)
 
 
@@ -144,16 +158,30 @@ def make_shard(spec_text, origin, split, index, out, threads=1):
     is there already (a resumed run). Returns what the progress display needs.
     Takes the spec's text, not the spec, so that it travels to Dask workers."""
     path = _shard_path(out, split, index)
-    if path.exists():
-        return {"split": split, "index": index, "skipped": True, "seconds": 0.0,
-                "particles": 0, "frames": 0}
-    start = time.perf_counter()
     spec = DatasetSpec.from_json(spec_text, origin)
-    arrays = simulate(spec, split, index, threads)
+    if path.exists():
+        if _shard_ok(path, spec.frames):
+            return {"split": split, "index": index, "skipped": True, "seconds": 0.0,
+                    "particles": 0, "frames": 0}
+        path.unlink()  # damaged since it was written: made again
+    start = time.perf_counter()
+    try:
+        arrays = simulate(spec, split, index, threads)
+    except SimulationError as e:
+        raise DatasetError(f"{split} trajectory {index}: {e}") from None
     write_npz(path, arrays)
     return {"split": split, "index": index, "skipped": False,
             "seconds": time.perf_counter() - start,
             "particles": int(arrays["position"].shape[1]), "frames": spec.frames}
+
+
+def _shard_ok(path, frames):
+    try:
+        with np.load(path) as z:
+            return (set(z.files) >= {"position", "particle_type", "material", "gravity",
+                                     "fluid"} and z["position"].shape[0] == frames)
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+        return False
 
 
 def _read_shard(out, split, index):
@@ -180,12 +208,19 @@ def statistics(trajectories):
     memory at a time."""
     vel_means, acc_means = [], []
     for t in trajectories():
+        if int(t["fluid"]) == 0:
+            continue  # no fluid, nothing to average
         vel, acc = _differences(t)
         vel_means.append(vel.mean(axis=(0, 1)))
         acc_means.append(acc.mean(axis=(0, 1)))
+    if not vel_means:
+        return {"vel_mean": [0.0, 0.0], "vel_std": [1.0, 1.0], "acc_mean": [0.0, 0.0],
+                "acc_std": [1.0, 1.0]}
     vel_mean, acc_mean = np.mean(vel_means, axis=0), np.mean(acc_means, axis=0)
     vel_squares, acc_squares = [], []
     for t in trajectories():
+        if int(t["fluid"]) == 0:
+            continue
         vel, acc = _differences(t)
         vel_squares.append(((vel - vel_mean) ** 2).mean(axis=(0, 1)))
         acc_squares.append(((acc - acc_mean) ** 2).mean(axis=(0, 1)))
@@ -239,7 +274,9 @@ def _write_lagrangebench(spec, out, split, count):
 def _material_property(spec, shard):
     """Each particle's density over water's (0 for boundary particles): the
     optional third element of a graph-network trajectory."""
-    densities = np.asarray(spec.material_densities, dtype=np.float64) / 1000.0
+    names = spec.material_names
+    water = spec.material_densities[names.index("water")] if "water" in names else 1000.0
+    densities = np.asarray(spec.material_densities, dtype=np.float64) / water
     m = shard["material"]
     return np.where(m >= 0, densities[np.maximum(m, 0)], 0.0)
 
@@ -261,16 +298,17 @@ def _write_gns(spec, out, split, count, with_context):
 
 def _metadata(spec, counts, stats, particles_max):
     radius = spec.h * _length_scale(spec)
-    common = {"dim": 2, "dt": spec.dt, "bounds": _bounds(spec),
-              "default_connectivity_radius": radius, **stats}
+    common = {"dim": 2, "bounds": _bounds(spec), "default_connectivity_radius": radius, **stats}
     if spec.format == "gns":
-        meta = {**common, "sequence_length": spec.frames}
+        # dt: the time between frames, as in the WaterDrop set's metadata.
+        meta = {**common, "dt": spec.dt, "sequence_length": spec.frames}
         if spec.material_property:
             # gns/learned_simulator.py: 30 node and 3 edge features in 2D, one more
             # node feature for the material property.
             meta.update({"nnode_in": 31, "nedge_in": 3, "material_feature_len": 1})
     else:
-        meta = {**common, "write_every": spec.write_every,
+        # LagrangeBench takes dt * write_every as the time between frames.
+        meta = {**common, "dt": spec.dt / spec.write_every, "write_every": spec.write_every,
                 "dx": spec.spacing * _length_scale(spec),
                 "sequence_length_train": spec.frames, "sequence_length_test": spec.frames,
                 "num_trajs_train": counts["train"], "num_trajs_test": counts["test"],
@@ -386,10 +424,10 @@ def _prepare(spec, out):
     marker = shards / "spec.sha256"
     digest = hashlib.sha256(spec.text.encode()).hexdigest()
     if marker.exists() and marker.read_text().strip() != digest:
-        raise DatasetError(f"{out} holds the shards of another spec: give a new --out, "
+        raise OutputError(f"{out} holds the shards of another spec: give a new --out, "
                            f"or delete {shards}")
     marker.write_text(digest + "\n")
-    for stale in shards.glob("*.tmp"):  # a shard a killed run left half-written
+    for stale in shards.glob("*.tmp"):  # shards a killed run left half-written
         stale.unlink()
 
 
@@ -408,13 +446,14 @@ def generate(spec, out, client=None, threads=1, quiet=False):
     ("tcp://host:8786"). Each trajectory is one task writing its own shard;
     Dask retries a task whose worker dies. Returns a summary dict."""
     spec = _as_spec(spec)
-    out = pathlib.Path(out)
+    out = pathlib.Path(out).resolve()  # the workers' working directories differ
     _prepare(spec, out)
     tasks = [(spec.text, spec.origin, split, index, str(out), threads)
              for split in SPLITS for index in range(spec.trajectories[split])]
     progress = Progress(len(tasks), quiet)
     results = []
     start = time.perf_counter()
+    own_client = isinstance(client, str)
     client = _client(client)
     if client is None:
         for task in tasks:
@@ -423,12 +462,17 @@ def generate(spec, out, client=None, threads=1, quiet=False):
     else:
         import distributed
 
-        futures = [client.submit(make_shard, *task, pure=False, retries=3,
-                                 key=f"ooze-{spec.name}-{task[2]}-{task[3]}-{os.getpid()}")
-                   for task in tasks]
-        for future in distributed.as_completed(futures):
-            results.append(future.result())
-            progress.update(results[-1])
+        run_id = uuid.uuid4().hex  # keys of this run only, never an old run's futures
+        try:
+            futures = [client.submit(make_shard, *task, pure=False, retries=3,
+                                     key=f"ooze-{spec.name}-{task[2]}-{task[3]}-{run_id}")
+                       for task in tasks]
+            for future in distributed.as_completed(futures):
+                results.append(future.result())
+                progress.update(results[-1])
+        finally:
+            if own_client:
+                client.close()
     sums = merge(spec, out)
     made = [r for r in results if not r["skipped"]]
     summary = {
@@ -478,9 +522,12 @@ def main(argv=None):
     except SceneError as e:
         print(e, file=sys.stderr)
         return 2
-    except (DatasetError, OSError) as e:
+    except (OSError, OutputError) as e:
         print(f"ooze dataset: {e}", file=sys.stderr)
         return 2
+    except DatasetError as e:
+        print(f"ooze dataset: {e}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -82,10 +82,12 @@ py::array materials_view(WorldHandle& handle) {
 
 py::array density_view(WorldHandle& handle) {
   auto held = handle.lock();
-  return column_view(handle, handle.densities()->data());
+  const std::shared_ptr<std::vector<float>>& rho = handle.densities();
+  const auto n = static_cast<py::ssize_t>(rho->size());
+  return view_of(handle, {n}, {py::ssize_t{4}}, rho->data());
 }
 
-py::dict arrays_by_id(WorldHandle& handle) {
+py::dict arrays_by_id(WorldHandle& handle, bool density) {
   auto held = handle.lock();
   const World& w = handle.world();
   std::vector<uint32_t> order(w.particle_count());
@@ -97,7 +99,7 @@ py::dict arrays_by_id(WorldHandle& handle) {
   out["positions"] = gathered_pairs(w.x(), w.y(), order);
   out["velocities"] = gathered_pairs(w.vx(), w.vy(), order);
   out["materials"] = gathered(w.material_index(), order);
-  out["density"] = gathered(handle.densities()->data(), order);
+  if (density) out["density"] = gathered(handle.densities()->data(), order);
   return out;
 }
 

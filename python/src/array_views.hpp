@@ -16,7 +16,8 @@ pybind11::array ids_view(WorldHandle& handle);         // N uint32
 pybind11::array materials_view(WorldHandle& handle);   // N uint16
 pybind11::array density_view(WorldHandle& handle);     // N float32, kg/m^3
 
-// Copies of every array, reordered by particle id.
-pybind11::dict arrays_by_id(WorldHandle& handle);
+// Copies of every array, reordered by particle id (density only if asked:
+// it costs a neighbour pass).
+pybind11::dict arrays_by_id(WorldHandle& handle, bool density);
 
 }  // namespace ooze::python

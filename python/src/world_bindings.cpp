@@ -61,42 +61,48 @@ py::object failure_of(const World& world) {
   return py::dict("step"_a = f.step, "reason"_a = f.reason, "particle_ids"_a = f.particle_ids);
 }
 
-[[noreturn]] void raise_failure(const World& world) {
+std::string failure_message(const World& world) {
   const Failure& f = world.failure();
-  PyErr_SetString(
-      simulation_error_type,
-      ("the simulation failed in step " + std::to_string(f.step) + ": " + f.reason).c_str());
+  return "the simulation failed in step " + std::to_string(f.step) + ": " + f.reason;
+}
+
+[[noreturn]] void raise_failure(const std::string& message) {
+  PyErr_SetString(simulation_error_type, message.c_str());
   throw py::error_already_set();
 }
 
-// One step with the GIL released; the world's messages become Python warnings.
-void step_once(WorldHandle& h) {
+// One step with the GIL released; returns the time after it. The world's
+// messages become Python warnings.
+double step_once(WorldHandle& h) {
   std::vector<std::string> messages;
-  bool failed = false;
+  std::string failure;
+  double time = 0;
   {
     py::gil_scoped_release nogil;
-    auto held = h.lock();
-    h.before_change();
-    const auto start = std::chrono::steady_clock::now();
-    h.world().step();
-    h.wall_seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    h.after_change();
-    messages = h.world().take_messages();
-    failed = h.world().failed();
+    auto held = h.wait_lock();
+    if (h.world().failed()) {
+      failure = failure_message(h.world());
+    } else {
+      h.before_change();
+      const auto start = std::chrono::steady_clock::now();
+      h.world().step();
+      h.wall_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      h.after_change();
+      messages = h.world().take_messages();
+      if (h.world().failed()) failure = failure_message(h.world());
+    }
+    time = h.world().time();
   }
   for (const std::string& m : messages)
-    PyErr_WarnEx(PyExc_RuntimeWarning, m.c_str(), 2);
-  if (failed) raise_failure(h.world());
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, m.c_str(), 2) < 0) throw py::error_already_set();
+  if (!failure.empty()) raise_failure(failure);
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  return time;
 }
 
 void step(WorldHandle& h, long long n) {
   if (n < 0) throw py::value_error("n must be >= 0");
-  {
-    auto held = h.lock();
-    if (h.world().failed()) raise_failure(h.world());
-  }
   for (long long k = 0; k < n; ++k)
     step_once(h);
 }
@@ -105,35 +111,41 @@ void run(const py::object& self, double seconds, const py::object& callback) {
   if (!(seconds >= 0) || !std::isfinite(seconds))
     throw py::value_error("seconds must be a finite number >= 0");
   auto& h = py::cast<WorldHandle&>(self);
-  double end = 0, time_step = 0;
+  double now = 0, end = 0, time_step = 0;
+  std::string failure;
   {
-    auto held = h.lock();
-    if (h.world().failed()) raise_failure(h.world());
-    end = h.world().time() + seconds;
+    py::gil_scoped_release nogil;
+    auto held = h.wait_lock();
+    if (h.world().failed()) failure = failure_message(h.world());
+    now = h.world().time();
+    end = now + seconds;
     time_step = h.world().settings().time_step;
   }
+  if (!failure.empty()) raise_failure(failure);
   // As `ooze run --seconds`: steps until the end is reached within half a step.
-  auto now = [&] {
-    auto held = h.lock();
-    return h.world().time();
-  };
-  while (now() + 0.5 * time_step < end) {
-    step_once(h);
+  while (now + 0.5 * time_step < end) {
+    now = step_once(h);
     if (!callback.is_none() && callback(self).is(py::bool_(false))) break;
   }
 }
 
 // A body from the keys of a scene file's "bodies" entry, checked by the scene reader.
 size_t add_body(WorldHandle& h, const py::kwargs& keys) {
-  auto held = h.lock();
-  const WorldSettings& s = h.world().settings();
-  py::dict doc("domain"_a = py::dict("width"_a = s.width, "height"_a = s.height));
+  float width = 0, height = 0;
+  {
+    auto held = h.lock();
+    width = h.world().settings().width;
+    height = h.world().settings().height;
+  }
+  // The JSON text is made before the lock is taken: json.dumps is Python code.
+  py::dict doc("domain"_a = py::dict("width"_a = width, "height"_a = height));
   py::list bodies;
   bodies.append(keys);
   doc["bodies"] = bodies;
+  const std::string text = json_text(doc);
   Scene scene;
   try {
-    scene = parse_scene(json_text(doc), "add_body");
+    scene = parse_scene(text, "add_body");
   } catch (const SceneLoadError& e) {
     std::vector<SceneIssue> issues = e.issues();
     for (SceneIssue& issue : issues) {
@@ -144,6 +156,7 @@ size_t add_body(WorldHandle& h, const py::kwargs& keys) {
     }
     raise_scene_error(SceneLoadError(issues));
   }
+  auto held = h.lock();
   h.before_change();
   const size_t index = h.world().add_body(scene.config.bodies.at(0));
   h.after_change();
@@ -196,12 +209,15 @@ py::list bodies_of(WorldHandle& h) {
 }
 
 py::object stats_of(WorldHandle& h) {
-  auto held = h.lock();
-  app::RunSummary summary;
-  summary.wall_seconds = h.wall_seconds;
-  summary.threads = h.world().threads();
-  const std::string text = app::run_report_json(h.world(), h.report_materials(), summary, -1);
-  return py::module_::import("json").attr("loads")(text);
+  std::string text;
+  {
+    auto held = h.lock();
+    app::RunSummary summary;
+    summary.wall_seconds = h.wall_seconds;
+    summary.threads = h.world().threads();
+    text = app::run_report_json(h.world(), h.report_materials(), summary, -1);
+  }
+  return py::module_::import("json").attr("loads")(text);  // Python code: not under the lock
 }
 
 void check_threads(int threads);
@@ -335,9 +351,9 @@ void bind_world(py::module_& m) {
                              "N float32, kg/m^3: the material's density scaled by the kernel "
                              "density over the rest density, computed once per state. A "
                              "read-only view.")
-      .def("order_by_id", &arrays_by_id,
-           "Copies of ids, positions, velocities, materials and density, in id order, "
-           "as a dict of NumPy arrays.")
+      .def("order_by_id", &arrays_by_id, "density"_a = true,
+           "Copies of ids, positions, velocities, materials and (unless density=False,\n"
+           "which saves a neighbour pass) density, in id order, as a dict of NumPy arrays.")
       .def_property_readonly("material_names", locked([](const World& w) {
                                std::vector<std::string> names;
                                for (const Material& mat : w.materials())
@@ -358,6 +374,9 @@ void bind_world(py::module_& m) {
             const Vec2 c = to_vec2(center, "center"), v = to_vec2(velocity, "velocity");
             positive(radius, "radius");
             auto held = h.lock();
+            const WorldSettings& s = h.world().settings();
+            if (radius > std::max(s.width, s.height))
+              throw py::value_error("radius must be at most the domain's size");
             const int index = material_index(h.world(), material);
             h.before_change();
             const size_t added = app::emit_disc(h.world(), c, radius, v, index);
@@ -405,13 +424,21 @@ void bind_world(py::module_& m) {
           "(EGL, else an Xvfb of its own). view: surface, particles, density or\n"
           "velocity; size: (width, height) in pixels.")
       .def(
-          "close", [](WorldHandle& h) { h.close(); },
+          "close",
+          [](WorldHandle& h) {
+            py::gil_scoped_release nogil;  // a step in another thread may hold the world
+            h.close();
+          },
           "Frees the world (once no array view holds it). Any later use raises "
           "RuntimeError; views already taken stay readable.")
       .def_property_readonly(
           "closed", [](const WorldHandle& h) { return h.closed(); }, "Whether close() was called.")
       .def("__enter__", [](py::object self) { return self; })
-      .def("__exit__", [](WorldHandle& h, py::args) { h.close(); })
+      .def("__exit__",
+           [](WorldHandle& h, py::args) {
+             py::gil_scoped_release nogil;
+             h.close();
+           })
       .def("__repr__", [](const WorldHandle& h) -> std::string {
         if (h.closed()) return "<ooze.World closed>";
         auto held = h.lock();

@@ -18,7 +18,14 @@ std::unique_lock<std::mutex> WorldHandle::lock() const {
   return held;
 }
 
+std::unique_lock<std::mutex> WorldHandle::wait_lock() const {
+  std::unique_lock<std::mutex> held(mutex_);
+  if (!world_) throw std::runtime_error("this World is closed");
+  return held;
+}
+
 void WorldHandle::before_change() {
+  densities_.reset();
   if (*live_views_ == 0) world_->release_replaced_buffers();
 }
 

@@ -6,8 +6,10 @@
 //   handle nor dropping it frees what the view points into;
 // - while views are alive, buffers the particle arrays outgrow are kept
 //   (World::keep_replaced_buffers), and released only when none is left;
-// - every use of the World takes its lock, which a step holds with the GIL
-//   released: another thread's call then fails cleanly instead of racing.
+// - every use of the World takes its lock. A step (and close) waits for it
+//   with the GIL released and holds it while the solver runs; any other call
+//   only tries it, holding the GIL, and fails cleanly if a step holds it. No
+//   one who holds the lock waits for the GIL, so the two cannot deadlock.
 #pragma once
 
 #include <atomic>
@@ -25,15 +27,19 @@ class WorldHandle {
   // materials: the scene's materials, for the report's per-material entries.
   WorldHandle(World world, std::vector<int> materials);
 
-  // The lock that every call holds while it uses the world. Throws
+  // The lock that every call but a step holds while it uses the world. Throws
   // std::runtime_error when the world is closed, or busy stepping in another thread.
   std::unique_lock<std::mutex> lock() const;
+  // The lock a step takes: it waits for it. Call with the GIL released.
+  // Throws std::runtime_error when the world is closed.
+  std::unique_lock<std::mutex> wait_lock() const;
   World& world() { return *world_; }
   const World& world() const { return *world_; }
   const std::vector<int>& report_materials() const { return materials_; }
 
   // Call with the lock held, before anything that changes the particles:
-  // frees the kept buffers once no view is left.
+  // frees the kept buffers once no view is left, and drops the density cache
+  // (so that a change that throws half-way leaves no stale one).
   void before_change();
   // Call with the lock held, after a change: the density cache is stale.
   void after_change();
@@ -50,7 +56,8 @@ class WorldHandle {
   // Each particle's density (kg/m^3), computed once per state; call with the lock held.
   const std::shared_ptr<std::vector<float>>& densities();
 
-  // Frees the world once no view holds it; every later call but closed() throws.
+  // Frees the world once no view holds it; every later call but closed()
+  // throws. Waits for a step in progress: call with the GIL released.
   void close();
   bool closed() const { return !world_; }
 

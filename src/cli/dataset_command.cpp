@@ -45,7 +45,9 @@ int exec_python(const std::vector<std::string>& args) {
   const char* old = std::getenv("PYTHONPATH");
   const std::string path = old && *old ? parent + ":" + old : parent;
   setenv("PYTHONPATH", path.c_str(), 1);
-  std::vector<std::string> all = {OOZE_PYTHON_EXECUTABLE, "-m", "ooze.dataset"};
+  // -P: the working directory is not put first on sys.path, where a file of
+  // the user's could stand in for a package.
+  std::vector<std::string> all = {OOZE_PYTHON_EXECUTABLE, "-P", "-m", "ooze.dataset"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : all)

@@ -201,6 +201,12 @@ void SpecReader::read_bodies(ObjectReader& top, DatasetSpec& spec) {
   b.shapes = names(o, "shapes", {"box", "circle"});
   if (auto s = range(o, "size", Range::positive())) b.size = *s;
   if (auto d = range(o, "density", Range::positive())) b.density = *d;
+  // They are placed in the blocks' region.
+  const RandomBlocks& blocks = spec.blocks;
+  if (b.size.max > blocks.region_max.x - blocks.region_min.x ||
+      b.size.max > blocks.region_max.y - blocks.region_min.y)
+    log_.at_value(o.path("size"), "the blocks' region must hold the largest body (" +
+                                      scene_impl::format_number(b.size.max) + " m across)");
   o.finish();
 }
 
@@ -253,7 +259,7 @@ void SpecReader::read_splits(ObjectReader& top, DatasetSpec& spec) {
   for (Split s : {Split::kTrain, Split::kValid, Split::kTest})
     spec.trajectories[s] = static_cast<int>(o.integer(split_name(s), counts).value_or(0));
   if (spec.trajectories[Split::kTrain] < 1)
-    log_.at_value("splits", "needs at least one train trajectory (the statistics come from them)");
+    log_.at_value("splits", "needs at least one train trajectory");
   o.finish();
 }
 
@@ -425,7 +431,11 @@ Json random_bodies(const DatasetSpec& spec, Stream& rng, std::vector<Box>& taken
     Box b;
     if (!place(rng, size, spec.blocks.region_min, spec.blocks.region_max, margin, taken, &b))
       continue;
-    Json body = {{"name", "random_body_" + std::to_string(k)},
+    std::string name = "random_body_" + std::to_string(k);
+    while (std::any_of(spec.base.config.bodies.begin(), spec.base.config.bodies.end(),
+                       [&](const BodyDef& d) { return d.name == name; }))
+      name += "_";  // the template's names come first
+    Json body = {{"name", name},
                  {"shape", shape},
                  {"density", density},
                  {"position", {0.5 * (b.lo.x + b.hi.x), 0.5 * (b.lo.y + b.hi.y)}}};

@@ -125,6 +125,8 @@ def test_the_lagrangebench_layout_loads_as_its_h5dataset_reads_it(tmp_path):
                 "vel_mean", "vel_std", "acc_mean", "acc_std"):
         assert key in meta, key
     assert meta["dim"] == 2 and len(meta["vel_mean"]) == 2
+    # LagrangeBench's time between frames is dt * write_every.
+    assert meta["dt"] * meta["write_every"] == pytest.approx(spec.dt)
     assert np.asarray(meta["bounds"]).shape == (2, 2)
     assert not np.asarray(meta["periodic_boundary_conditions"]).any()
     trajectories, masks, n_max = [], [], 0
@@ -185,8 +187,9 @@ def test_the_gns_layout_loads_as_its_data_loader_reads_it(tmp_path):
         assert len(context.files) == len(data)
         gravity = context["simulation_trajectory_0"]
         assert gravity.shape == (spec.frames, 2)
-        # The schedule: 4 m/s^2 sideways from t = 0.25 s (frame 5 at 0.05 s a frame).
-        assert gravity[4, 0] == 0 and gravity[6, 0] == pytest.approx(4.0)
+        # The schedule: 4 m/s^2 sideways from t = 0.25 s, frame 5 at 0.05 s a frame.
+        assert gravity[4, 0] == 0 and gravity[5, 0] == pytest.approx(4.0)
+        assert meta["dt"] == pytest.approx(spec.dt)  # gns: the time between frames
     vm, vs, am, acs = recomputed_statistics(trajectories, [slice(None)] * len(trajectories))
     np.testing.assert_allclose(meta["vel_std"], vs, rtol=1e-9)
     np.testing.assert_allclose(meta["acc_mean"], am, rtol=1e-9, atol=1e-15)
