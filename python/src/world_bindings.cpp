@@ -273,8 +273,9 @@ void bind_world(py::module_& m) {
       "view shows stale, mixed-up values. Reading one is never a crash, even after\n"
       "the world is closed or deleted: a view keeps the memory it points into. Use\n"
       "ids to follow particles, or order_by_id() for copies in id order.\n\n"
-      "Stepping releases the GIL, so other Python threads run meanwhile; a call on\n"
-      "this world from another thread while it steps raises RuntimeError.");
+      "Stepping releases the GIL, so other Python threads run meanwhile. Another\n"
+      "thread's call on this world while it steps raises RuntimeError, but a step,\n"
+      "run or close waits for the step in progress.");
   world
       .def(py::init([](const Scene& scene, int threads) {
              check_threads(threads);

@@ -26,17 +26,15 @@ struct DatasetOptions {
   CLI::App* verify = nullptr;
 };
 
+#ifdef OOZE_PYTHON_EXECUTABLE
 // Where the package ooze is: the build tree's, else the installed one.
 std::string python_package_parent() {
-#ifdef OOZE_PYTHON_BUILD_DIR
   namespace fs = std::filesystem;
   if (fs::exists(fs::path(OOZE_PYTHON_BUILD_DIR) / "ooze" / "__init__.py"))
     return OOZE_PYTHON_BUILD_DIR;
   return OOZE_PYTHON_INSTALL_DIR;
-#else
-  return "";
-#endif
 }
+#endif
 
 // Replaces this process with `python3 -m ooze.dataset ARGS`; returns only on failure.
 int exec_python(const std::vector<std::string>& args) {
