@@ -24,7 +24,8 @@ if [ "${OOZE_SANITIZE:-0}" = "1" ]; then
   # The longest physics-outcome tests (8 to 40 s of release time each, ten
   # times that under the sanitizers) run in the release stage only; their code
   # paths are exercised under the sanitizers by the shorter tests (bodies'
-  # determinism, save/load and momentum; the multi-material tests).
+  # determinism, save/load and momentum; the multi-material tests; the
+  # sources' renumbering).
   exclude=(-LE slow)  # the tests labelled slow in tests/CMakeLists.txt
 fi
 ctest --output-on-failure -j"$(nproc)" --timeout 900 "${exclude[@]}"

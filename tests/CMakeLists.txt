@@ -10,8 +10,11 @@ target_compile_definitions(ooze_tests PRIVATE
   OOZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ooze_tests ooze)
 # Behaviour tests that simulate many seconds carry the label "slow": the
-# sanitizer run (scripts/test.sh) leaves them out with ctest -LE slow.
+# sanitizer run (scripts/test.sh) leaves them out with ctest -LE slow. So does
+# the longest determinism test, 90 s under the sanitizers; the renumbering it
+# checks runs there in Sources.IdsStayBoundedAndSpringsFollowTheirRenumbering.
 set(OOZE_SLOW_TESTS
+  Sources.RenumberedRunsStayDeterministic
   FluidBehaviour.TenSecondDamBreakStaysHealthy
   FluidBehaviour.ThreeLayersSettleInOrderOfDensity
   Bodies.ATiltedPlankSettlesFlat
