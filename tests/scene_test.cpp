@@ -469,10 +469,12 @@ TEST(SceneLoad, RelaxationPolicy) {
   EXPECT_EQ(defaults.iterations, 1);
   EXPECT_TRUE(defaults.normalised);
   EXPECT_FALSE(defaults.chebyshev);
+  EXPECT_EQ(defaults.projection_cell, 0.0f);
   const RelaxationPolicy p =
       parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2,)"
-                       R"( "chebyshev": true})"))
+                       R"( "chebyshev": true, "projection_cell": 2.5})"))
           .config.settings.relaxation;
+  EXPECT_FLOAT_EQ(p.projection_cell, 2.5f);
   EXPECT_EQ(p.iterations, 3);
   EXPECT_FALSE(p.normalised);
   EXPECT_FLOAT_EQ(p.tolerance, 2.0f);
@@ -538,6 +540,8 @@ TEST(SceneErrors, RelaxationOutOfRange) {
             "test.json:1:68: relaxation.normalised: must be true or false, got string \"yes\"");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"tolerance": 0.5})")),
             "test.json:1:67: relaxation.tolerance: must be >= 1, got 0.5");
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"projection_cell": -1})")),
+            "test.json:1:73: relaxation.projection_cell: must be >= 0, got -1");
 }
 
 TEST(SceneErrors, EmptyBlock) {

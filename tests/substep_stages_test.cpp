@@ -31,9 +31,9 @@ TEST(StageTable, StagesRunInTheOrderOfAlgorithmOne) {
   std::vector<std::string> names;
   for (const StageTiming& t : w.stage_timings())
     names.push_back(t.name);
-  const std::vector<std::string> expected = {"emit",       "grid",    "forces",     "viscosity",
-                                             "predict",    "springs", "relaxation", "bodies",
-                                             "collisions", "velocity"};
+  const std::vector<std::string> expected = {"emit",       "grid",       "forces",     "viscosity",
+                                             "predict",    "springs",    "relaxation", "bodies",
+                                             "projection", "collisions", "velocity"};
   EXPECT_EQ(names, expected);
 }
 
@@ -41,9 +41,10 @@ TEST(StageTable, AStageRunsOnlyWhereTheWorldNeedsIt) {
   World water = water_block();
   run_seconds(water, 0.1);
   EXPECT_GT(milliseconds_of(water, "relaxation"), 0);
-  EXPECT_GT(milliseconds_of(water, "viscosity"), 0);  // water's linear viscosity is not zero
-  EXPECT_EQ(milliseconds_of(water, "springs"), 0);    // no spring material in the world
-  EXPECT_EQ(milliseconds_of(water, "bodies"), 0);     // no bodies
+  EXPECT_GT(milliseconds_of(water, "viscosity"), 0);   // water's linear viscosity is not zero
+  EXPECT_EQ(milliseconds_of(water, "springs"), 0);     // no spring material in the world
+  EXPECT_EQ(milliseconds_of(water, "bodies"), 0);      // no bodies
+  EXPECT_EQ(milliseconds_of(water, "projection"), 0);  // off unless a scene asks for it
 
   WorldConfig c = make_config(1.0f, 1.0f);
   add_rectangle(c, material_index("jelly"), 0.3f, 0.0f, 0.5f, 0.2f);

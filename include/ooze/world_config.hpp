@@ -140,6 +140,12 @@ struct RelaxationPolicy {
   // radius taken as 1 minus its normalisation's scale: the same backward-Euler
   // relaxation in fewer iterations (MODEL.md section 9, item 9).
   bool chebyshev = false;
+  // > 0: after the relaxation, project the density on a grid of cells this
+  // many h wide (Kugelstadt et al. 2019): the particles and bodies moved by the
+  // gradient of a potential that removes every cell's compression, scaled by
+  // their inverse mass, so that the pressure reaches across the whole fluid
+  // in one substep (MODEL.md section 9, item 12). 0: off.
+  float projection_cell = 0.0f;
 };
 
 // The largest h over spacing: some 3,200 neighbours a particle. The rest

@@ -71,10 +71,15 @@ nlohmann::json measure(double spacing, int threads, const RealtimeOptions& o) {
   j["iterations"] = relax.iterations;
   j["relaxation"] = {{"normalised", relax.normalised},
                      {"tolerance", relax.tolerance},
-                     {"chebyshev", relax.chebyshev}};
+                     {"chebyshev", relax.chebyshev},
+                     {"projection_cell", relax.projection_cell}};
   j["density_error_mean"] = samples ? error_sum / samples : st.density_error_mean;
   j["density_error_max"] = error_max;
   j["density_error_final"] = st.density_error_mean;
+  // Where a step's wall time goes, in ms per step.
+  j["stage_ms_per_step"] = nlohmann::json::object();
+  for (const StageTiming& stage : world.stage_timings())
+    j["stage_ms_per_step"][stage.name] = done ? stage.milliseconds / done : 0.0;
   j["peak_rss_bytes"] = peak_rss_bytes();
   const std::string why = physics_failure(world, st);
   j["failed"] = !why.empty();

@@ -212,7 +212,7 @@ class SceneReader {
   void read_relaxation(const Json& v) {
     RelaxationPolicy& policy = settings().relaxation;
     ObjectReader o(values_, v, "relaxation",
-                   {"iterations", "normalised", "tolerance", "chebyshev"});
+                   {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell"});
     if (auto n =
             o.integer("iterations", Range{Range::Bound::kClosed, 1, Range::Bound::kClosed, 64}))
       policy.iterations = static_cast<int>(*n);
@@ -220,6 +220,8 @@ class SceneReader {
     if (auto t = o.number("tolerance", Range::at_least(1)))
       policy.tolerance = static_cast<float>(*t);
     if (auto b = o.boolean("chebyshev")) policy.chebyshev = *b;
+    if (auto c = o.number("projection_cell", Range::at_least(0)))
+      policy.projection_cell = static_cast<float>(*c);
     o.finish();
   }
 

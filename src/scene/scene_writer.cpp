@@ -107,7 +107,8 @@ Json relaxation_json(const RelaxationPolicy& p) {
   return Json{{"iterations", p.iterations},
               {"normalised", p.normalised},
               {"tolerance", number(p.tolerance)},
-              {"chebyshev", p.chebyshev}};
+              {"chebyshev", p.chebyshev},
+              {"projection_cell", number(p.projection_cell)}};
 }
 
 Json obstacle_json(const Obstacle& o) {

@@ -230,6 +230,7 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   serialize_flag(ar, set.relaxation.normalised);
   ar.scalar(set.relaxation.tolerance);
   serialize_flag(ar, set.relaxation.chebyshev);
+  ar.scalar(set.relaxation.projection_cell);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);

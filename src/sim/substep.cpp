@@ -102,6 +102,12 @@ const SubstepStage kStages[] = {
                      *c.s.engine, c.dt);
        return true;
      }},
+    // The coarse density projection (MODEL.md section 9, item 12).
+    {"projection", [](const WorldState& s) { return s.settings.relaxation.projection_cell > 0; },
+     [](const SubstepContext& c) {
+       project_density(c.s, c.dt);
+       return true;
+     }},
     // Walls and static obstacles, friction, stickiness (section 6).
     {"collisions", always,
      [](const SubstepContext& c) {

@@ -515,6 +515,7 @@ void World::step() {
   const float dt = s.settings.time_step / static_cast<float>(n);
   // Box2D is rebuilt from the body states every step (body_engine.hpp says why).
   if (!s.bodies.empty()) s.engine = std::make_unique<detail::BodyEngine>(s);
+  s.projection.psi.clear();  // each step's projection starts cold: nothing to save
   for (int k = 0; k < n; ++k) {
     const bool ok = detail::run_substep(s, dt);
     s.time += dt;

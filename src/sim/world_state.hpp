@@ -223,6 +223,28 @@ struct RelaxationScratch {
   std::vector<float> last_increment, last_increment_near;
 };
 
+// The coarse density projection (density_projection.cpp): the points the
+// solids lend their volume through, the fluid cells' linear system, and per
+// grid cell the fill, the mean inverse mass and the potential, which the next
+// substep's solve starts from (cleared every step).
+struct ProjectionSolids {
+  std::vector<Vec2> point;
+  std::vector<int> body;  // the dynamic body a point belongs to, or -1
+};
+struct ProjectionSystem {
+  std::vector<uint32_t> cell;      // fluid cell k -> grid cell
+  std::vector<int32_t> neighbour;  // 4 per fluid cell: its fluid index, or -1
+  std::vector<float> coefficient;  // 4 per fluid cell
+  std::vector<float> diagonal, rhs;
+};
+struct DensityProjection {
+  ProjectionSolids solids;
+  ProjectionSystem system;
+  std::vector<float> fill, beta, psi;
+  std::vector<float> chunk_fill, chunk_beta;  // the splat's partial sums, per chunk of particles
+  int last_iterations = 0;
+};
+
 // The passes' working arrays, rebuilt every substep, each under the name of
 // the pass that writes it; a pass takes the ones it reads or writes as
 // arguments. Arrays a pass needs only while it runs it borrows from the arena.
@@ -234,6 +256,7 @@ struct PassScratch {
   Particles scratch;
   BodyBoundary body_boundary;
   RelaxationScratch relaxation;
+  DensityProjection projection;
   VelocityChanges viscosity;
   PositionCorrections corrections;
   PaddedParticles padded;
@@ -459,5 +482,10 @@ void apply_displacements(Particles& p, PositionCorrections& corrections,
 // speed above blowup_speed (forces.cpp).
 bool update_velocities(Particles& p, const PositionCorrections& corrections, float blowup_speed,
                        ThreadPool& pool, Failure* failure, float dt);
+
+// The coarse density projection (RelaxationPolicy::projection_cell > 0):
+// particles and bodies moved by the gradient of a potential that removes the
+// compression of a grid's cells (density_projection.cpp).
+void project_density(WorldState& s, float dt);
 
 }  // namespace ooze::detail

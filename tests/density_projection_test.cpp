@@ -1,0 +1,113 @@
+// The coarse density projection (RelaxationPolicy::projection_cell, MODEL.md
+// section 9 item 12): it holds a released column near its rest density at a
+// substep count where the relaxation alone cannot, it leaves a settled pool at
+// rest, and like every pass it gives the same results for any thread count
+// and across a save and load.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "ooze/scene.hpp"
+#include "test_support.hpp"
+
+namespace ooze::test {
+namespace {
+
+// The dam break tank (3 x 2 m, a 1 x 1.2 m column) at spacing 0.01 (12,000
+// particles) at 8 substeps a step, where the normalised relaxation compresses
+// the column by some 13% (MODEL.md section 9, item 7).
+WorldConfig released_column(float projection_cell, bool mirror_walls) {
+  WorldConfig c = make_config(3.0f, 2.0f);
+  c.settings.spacing = 0.01f;
+  c.settings.h = kDefaultSmoothingRatio * c.settings.spacing;
+  c.settings.substeps.fixed = 8;
+  c.settings.relaxation.projection_cell = projection_cell;
+  c.settings.mirror_walls = mirror_walls;
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 1.2f);
+  return c;
+}
+
+// The mean density error over the first second, sampled every 0.1 s from 0.2 s.
+double mean_density_error(World& w) {
+  double sum = 0;
+  int samples = 0;
+  for (int step = 1; step <= 60 && !w.failed(); ++step) {
+    w.step();
+    if (step >= 12 && step % 6 == 0) {
+      sum += compute_stats(w).density_error_mean;
+      ++samples;
+    }
+  }
+  EXPECT_FALSE(w.failed()) << w.failure().reason;
+  return samples ? sum / samples : 1.0;
+}
+
+// The accuracy target is a mean density error of 3%; the relaxation
+// alone at 8 substeps is far from it, so the comparison can fail.
+TEST(DensityProjection, HoldsAReleasedColumnWithinThreePercentOfRestAtEightSubsteps) {
+  World plain(released_column(0, true));
+  World projected(released_column(2, true));
+  const double without = mean_density_error(plain), with = mean_density_error(projected);
+  EXPECT_GT(without, 0.03);
+  EXPECT_LE(with, 0.03);
+  EXPECT_LT(with, without);
+}
+
+// A settled pool stays at rest with the projection: it has nothing to undo
+// once the fluid rests at its spacing.
+TEST(DensityProjection, ASettledPoolStaysAtRest) {
+  WorldConfig c = make_config(1.0f, 0.8f);
+  c.settings.relaxation.projection_cell = 2;
+  c.settings.mirror_walls = true;
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.4f);
+  World w(c);
+  run_seconds(w, 4.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  const WorldStats st = compute_stats(w);
+  EXPECT_LT(st.max_speed, 0.05f);  // FluidBehaviour.ASettledTankStaysAtRest's bound
+  EXPECT_LT(st.density_error_mean, 0.05);
+}
+
+// Static obstacles and dynamic bodies take part (their volume in the cells,
+// the bodies pushed): the same state for 1, 2 and 3 threads.
+TEST(DensityProjection, SameStateHashFor1_2And3Threads) {
+  for (const std::string scene : {"dam_break_obstacle", "floating_boxes"}) {
+    auto hash = [&](int threads) {
+      WorldConfig c = load_scene(scene, {"relaxation.projection_cell=2"}).config;
+      c.threads = threads;
+      World w(c);
+      for (int k = 0; k < 20; ++k)
+        w.step();
+      EXPECT_FALSE(w.failed()) << scene;
+      return w.state_hash();
+    };
+    const uint64_t one = hash(1);
+    EXPECT_EQ(hash(2), one) << scene;
+    EXPECT_EQ(hash(3), one) << scene;
+  }
+}
+
+// The solve starts from the last substep's potential only within a step, so
+// a saved state needs nothing of it.
+TEST(DensityProjection, SaveLoadKeepsTheCellAndContinuesBitIdentically) {
+  const WorldConfig c = load_scene("floating_boxes", {"relaxation.projection_cell=2"}).config;
+  World straight(c);
+  World first(c);
+  for (int k = 0; k < 10; ++k) {
+    straight.step();
+    first.step();
+  }
+  std::stringstream file;
+  first.save(file);
+  World resumed = World::load(file);
+  EXPECT_FLOAT_EQ(resumed.settings().relaxation.projection_cell, 2.0f);
+  for (int k = 0; k < 10; ++k) {
+    straight.step();
+    resumed.step();
+  }
+  ASSERT_FALSE(straight.failed()) << straight.failure().reason;
+  EXPECT_EQ(resumed.state_hash(), straight.state_hash());
+}
+
+}  // namespace
+}  // namespace ooze::test
