@@ -34,13 +34,16 @@ struct Stencil {
   float dw[3];  // the weights' derivatives in u
 };
 
-Stencil stencil(float u, int n) {
+inline Stencil stencil(float u, int n) {
   const float t = u - 0.5f;
-  const float nearest = std::floor(t + 0.5f);
-  const float d = t - nearest;
+  // floor(t + 1/2) without a library call (the base build has no SSE4.1 round).
+  const float r = t + 0.5f;
+  int nearest = static_cast<int>(r);
+  nearest -= r < static_cast<float>(nearest);
+  const float d = t - static_cast<float>(nearest);
   Stencil s;
   for (int a = 0; a < 3; ++a)
-    s.index[a] = std::clamp(static_cast<int>(nearest) - 1 + a, 0, n - 1);
+    s.index[a] = std::clamp(nearest - 1 + a, 0, n - 1);
   s.w[0] = 0.5f * (0.5f - d) * (0.5f - d);
   s.w[1] = 0.75f - d * d;
   s.w[2] = 0.5f * (0.5f + d) * (0.5f + d);
