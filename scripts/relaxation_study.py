@@ -78,7 +78,9 @@ def study_substeps(out):
     series = (("paper's pass", ["relaxation.normalised=false"]), ("normalised", []),
               ("normalised, 3 iterations", ["relaxation.iterations=3"]),
               ("normalised, 3 iterations, Chebyshev",
-               ["relaxation.iterations=3", "relaxation.chebyshev=true"]))
+               ["relaxation.iterations=3", "relaxation.chebyshev=true"]),
+              ("normalised, density projection (cells of 2 h), mirror walls",
+               ["relaxation.projection_cell=2", "domain.mirror_walls=true"]))
     for label, sets in series:
         counts, errors = [], []
         for n in (6, 8, 10, 12, 16, 20, 24, 30):

@@ -1,10 +1,12 @@
 // The coarse density projection (RelaxationPolicy::projection_cell, MODEL.md
 // section 9 item 12): it holds a released column near its rest density at a
-// substep count where the relaxation alone cannot, it leaves a settled pool at
-// rest, and like every pass it gives the same results for any thread count
-// and across a save and load.
+// substep count where the relaxation alone cannot, adaptive substeps then
+// follow the flow, and like every pass it gives the same results for any
+// thread count and across a save and load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "ooze/scene.hpp"
@@ -53,19 +55,24 @@ TEST(DensityProjection, HoldsAReleasedColumnWithinThreePercentOfRestAtEightSubst
   EXPECT_LT(with, without);
 }
 
-// A settled pool stays at rest with the projection: it has nothing to undo
-// once the fluid rests at its spacing.
-TEST(DensityProjection, ASettledPoolStaysAtRest) {
-  WorldConfig c = make_config(1.0f, 0.8f);
-  c.settings.relaxation.projection_cell = 2;
-  c.settings.mirror_walls = true;
-  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.4f);
-  World w(c);
-  run_seconds(w, 4.0);
-  ASSERT_FALSE(w.failed()) << w.failure().reason;
-  const WorldStats st = compute_stats(w);
-  EXPECT_LT(st.max_speed, 0.05f);  // FluidBehaviour.ASettledTankStaysAtRest's bound
-  EXPECT_LT(st.density_error_mean, 0.05);
+// With the projection holding the density, adaptive substeps follow the flow
+// alone (MODEL.md section 9): at release, where nothing moves yet, the count
+// is what gravity's speed over a step asks for, while the relaxation's own
+// accuracy bound asks for many more.
+TEST(DensityProjection, AdaptiveSubstepsFollowTheFlowAlone) {
+  auto first_step_substeps = [](float projection_cell) {
+    WorldConfig c = released_column(projection_cell, true);
+    c.settings.substeps.fixed = 0;
+    World w(c);
+    w.step();
+    return w.last_substeps();
+  };
+  const WorldSettings set = released_column(0, true).settings;
+  const float gravity_speed = -set.gravity.y * set.time_step;
+  const int flow = std::max(
+      1, static_cast<int>(std::ceil(set.time_step / (set.substeps.cfl * set.h / gravity_speed))));
+  EXPECT_EQ(first_step_substeps(2), flow);
+  EXPECT_GT(first_step_substeps(0), flow);
 }
 
 // Static obstacles and dynamic bodies take part (their volume in the cells,

@@ -457,7 +457,8 @@ float relaxation_substep_bound(const WorldState& s, const std::vector<bool>& use
   const RelaxationPolicy& policy = s.settings.relaxation;
   // The paper's pass is bounded by its wave speed instead; with the density
   // projection, the projection holds the density, not the pass's stiffness.
-  if (!policy.normalised || policy.projection_cell > 0) return std::numeric_limits<float>::infinity();
+  if (!policy.normalised || policy.projection_cell > 0)
+    return std::numeric_limits<float>::infinity();
   float kappa = 0;
   for (size_t m = 0; m < s.nmat(); ++m)
     if (used[m])
