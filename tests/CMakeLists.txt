@@ -21,7 +21,8 @@ set(OOZE_SLOW_TESTS
   Bodies.FloatingBoxesRestAtTheirArchimedesDepths
   Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface
   Bodies.ADenseBoxSinksToTheFloor
-  Bodies.APoolWithABodyHeldInItStaysAtRest)
+  Bodies.APoolWithABodyHeldInItStaysAtRest
+  DensityProjection.HoldsAReleasedColumnWithinThreePercentOfRestAtEightSubsteps)
 list(JOIN OOZE_SLOW_TESTS ":" OOZE_SLOW_FILTER)
 gtest_discover_tests(ooze_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${OOZE_SLOW_FILTER}"
                      PROPERTIES TIMEOUT 600)
