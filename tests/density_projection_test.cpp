@@ -75,6 +75,31 @@ TEST(DensityProjection, AdaptiveSubstepsFollowTheFlowAlone) {
   EXPECT_GT(first_step_substeps(0), flow);
 }
 
+// Cells narrower than h would make the grid finer than the neighbour grid
+// (and, near zero, take the machine's memory): the World refuses them, as the
+// scene reader does.
+TEST(DensityProjection, ACellNarrowerThanHIsRefused) {
+  for (const float cell : {0.5f, 1e-9f, -1.0f, std::nanf("")}) {
+    WorldConfig c = released_column(cell, false);
+    EXPECT_THROW(World{c}, std::invalid_argument) << cell;
+  }
+  EXPECT_NO_THROW(World{released_column(kMinProjectionCell, false)});
+}
+
+// A blow-up leaves positions that are NaN or far outside the domain until the
+// velocity stage reports them; the projection in between must not index out
+// of its grid. The run stops with the failure reported.
+TEST(DensityProjection, AParticleFarOutsideIsReportedNotACrash) {
+  WorldConfig c = make_config(1.0f, 1.0f);
+  c.settings.relaxation.projection_cell = 2;
+  add_rectangle(c, material_index("water"), 0.0f, 0.0f, 0.5f, 0.5f);
+  c.particles[0].velocity = {1e30f, -1e30f};
+  World w(c);
+  w.step();
+  EXPECT_TRUE(w.failed());
+  EXPECT_NE(w.failure().reason, "");
+}
+
 // Static obstacles and dynamic bodies take part (their volume in the cells,
 // the bodies pushed): the same state for 1, 2 and 3 threads.
 TEST(DensityProjection, SameStateHashFor1_2And3Threads) {

@@ -542,6 +542,9 @@ TEST(SceneErrors, RelaxationOutOfRange) {
             "test.json:1:67: relaxation.tolerance: must be >= 1, got 0.5");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"projection_cell": -1})")),
             "test.json:1:73: relaxation.projection_cell: must be >= 0, got -1");
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"projection_cell": 0.5})")),
+            "test.json:1:73: relaxation.projection_cell: must be 0 (off) or at least 1 (cells "
+            "narrower than h hold too few particles for an even fill), got 0.5");
 }
 
 TEST(SceneErrors, EmptyBlock) {

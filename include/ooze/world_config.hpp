@@ -148,6 +148,11 @@ struct RelaxationPolicy {
   float projection_cell = 0.0f;
 };
 
+// The narrowest projection cell, in h: narrower cells hold too few particles
+// for a lattice's fill to be even (MODEL.md section 9, item 12), and the
+// projection's grid stays no finer than the neighbour grid.
+constexpr float kMinProjectionCell = 1.0f;
+
 // The largest h over spacing: some 3,200 neighbours a particle. The rest
 // densities are lattice sums over (2 h / spacing)^2 points, and a ratio of a
 // million would take hours before the first step.

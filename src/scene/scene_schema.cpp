@@ -220,8 +220,15 @@ class SceneReader {
     if (auto t = o.number("tolerance", Range::at_least(1)))
       policy.tolerance = static_cast<float>(*t);
     if (auto b = o.boolean("chebyshev")) policy.chebyshev = *b;
-    if (auto c = o.number("projection_cell", Range::at_least(0)))
-      policy.projection_cell = static_cast<float>(*c);
+    if (auto c = o.number("projection_cell", Range::at_least(0))) {
+      if (*c > 0 && *c < kMinProjectionCell)
+        log_.at_value("relaxation.projection_cell",
+                      "must be 0 (off) or at least 1 (cells narrower than h hold too few "
+                      "particles for an even fill), got " +
+                          format_number(*c));
+      else
+        policy.projection_cell = static_cast<float>(*c);
+    }
     o.finish();
   }
 

@@ -35,6 +35,11 @@ struct Stencil {
 };
 
 inline Stencil stencil(float u, int n) {
+  // Held to the grid and a cell beyond it first: a position that is NaN or
+  // far outside (a blow-up the velocity stage is about to report) must not
+  // overflow the cast below.
+  if (!(u >= -1.0f)) u = -1.0f;
+  if (!(u <= static_cast<float>(n) + 1.0f)) u = static_cast<float>(n) + 1.0f;
   const float t = u - 0.5f;
   // floor(t + 1/2) without a library call (the base build has no SSE4.1 round).
   const float r = t + 0.5f;
@@ -77,9 +82,9 @@ Grid make_grid(const WorldSettings& set) {
   return g;
 }
 
-// The points a solid lends its volume through: a lattice of the rest spacing
-// over its area, in world coordinates. A static solid's points have no
-// inverse mass: no pressure moves them.
+// The points a solid lends its volume through: a lattice over its area (of
+// the rest spacing, or coarser: collect_solids), in world coordinates. A static solid's points have
+// no inverse mass: no pressure moves them.
 using SolidPoints = ProjectionSolids;
 
 template <class Inside>
@@ -95,10 +100,15 @@ void add_lattice(Vec2 center, float reach, float spacing, Inside inside, int bod
     }
 }
 
-void collect_solids(const WorldState& s, const BodyEngine* engine, SolidPoints& out) {
+void collect_solids(const WorldState& s, const Grid& grid, const BodyEngine* engine,
+                    SolidPoints& out) {
   out.point.clear();
   out.body.clear();
-  const float spacing = s.settings.spacing;
+  // The rest spacing, or an eighth of a cell where that is coarser: the cells
+  // see the solid's area all the same, and a large body costs at most 64
+  // points a cell.
+  const float spacing = std::max(s.settings.spacing, 0.125f * std::min(grid.cx, grid.cy));
+  out.spacing = spacing;
   for (const ObstacleShape& o : s.shapes) {
     if (o.is_circle) {
       add_lattice(
@@ -172,12 +182,13 @@ void splat(WorldState& s, const Grid& grid, const SolidPoints& solids,
         g.beta[c] += g.chunk_beta[k * cells + c];
       }
   });
+  const float solid_volume = solids.spacing * solids.spacing / (grid.cx * grid.cy);
   for (size_t q = 0; q < solids.point.size(); ++q) {
     const int k = solids.body[q];
     const float b = k < 0 ? 0.0f : 1000.0f / s.bodies[static_cast<size_t>(k)].def.density;
     grid.for_weights(solids.point[q].x, solids.point[q].y, [&](size_t c, float w) {
-      g.fill[c] += volume * w;
-      g.beta[c] += volume * w * b;
+      g.fill[c] += solid_volume * w;
+      g.beta[c] += solid_volume * w * b;
     });
   }
   for (size_t c = 0; c < cells; ++c)
@@ -344,7 +355,7 @@ void project_density(WorldState& s, float dt) {
   std::vector<float> inv_mass(s.nmat());
   for (size_t m = 0; m < s.nmat(); ++m)
     inv_mass[m] = 1000.0f * s.settings.spacing * s.settings.spacing / s.mc[m].mass;
-  collect_solids(s, engine, g.solids);
+  collect_solids(s, grid, engine, g.solids);
   splat(s, grid, g.solids, inv_mass, g);
   g.last_iterations = 0;
   if (!build_system(grid, g, g.system)) return;

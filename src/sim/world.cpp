@@ -318,6 +318,9 @@ void validate(const WorldConfig& c) {
        "relaxation iterations must be 1 to 64");
   need(s.relaxation.tolerance >= 1 && std::isfinite(s.relaxation.tolerance),
        "relaxation tolerance must be >= 1");
+  need(s.relaxation.projection_cell == 0 || (s.relaxation.projection_cell >= kMinProjectionCell &&
+                                             std::isfinite(s.relaxation.projection_cell)),
+       "relaxation projection_cell must be 0 (off) or at least 1");
   need(s.particle_cap > 0 && s.particle_cap <= kMaxParticles,
        "particle_cap must be 1 to " + std::to_string(kMaxParticles));
   need(!c.materials.empty() && c.materials.size() <= static_cast<size_t>(kMaxMaterials),

@@ -230,6 +230,7 @@ struct RelaxationScratch {
 struct ProjectionSolids {
   std::vector<Vec2> point;
   std::vector<int> body;  // the dynamic body a point belongs to, or -1
+  float spacing = 0;      // of the points' lattice: each stands for spacing^2 of area
 };
 struct ProjectionSystem {
   std::vector<uint32_t> cell;      // fluid cell k -> grid cell
