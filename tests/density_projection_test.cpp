@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "ooze/scene.hpp"
 #include "test_support.hpp"
@@ -129,9 +128,7 @@ TEST(DensityProjection, SaveLoadKeepsTheCellAndContinuesBitIdentically) {
     straight.step();
     first.step();
   }
-  std::stringstream file;
-  first.save(file);
-  World resumed = World::load(file);
+  World resumed = saved_and_loaded(first);
   EXPECT_FLOAT_EQ(resumed.settings().relaxation.projection_cell, 2.0f);
   for (int k = 0; k < 10; ++k) {
     straight.step();

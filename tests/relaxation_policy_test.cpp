@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <sstream>
 
 #include "test_support.hpp"
 
@@ -124,9 +123,7 @@ TEST(RelaxationPolicy, SaveLoadKeepsThePolicyAndContinuesBitIdentically) {
     straight.step();
     first.step();
   }
-  std::stringstream file;
-  first.save(file);
-  World resumed = World::load(file);
+  World resumed = saved_and_loaded(first);
   EXPECT_EQ(resumed.settings().relaxation.iterations, 2);
   EXPECT_FALSE(resumed.settings().relaxation.normalised);
   EXPECT_FLOAT_EQ(resumed.settings().relaxation.tolerance, 1.5f);

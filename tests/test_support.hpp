@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,13 @@ inline void run_seconds(World& w, double seconds) {
   const int steps = static_cast<int>(std::lround(seconds / w.settings().time_step));
   for (int k = 0; k < steps && !w.failed(); ++k)
     w.step();
+}
+
+// The world as World::save writes it and World::load reads it back.
+inline World saved_and_loaded(const World& w) {
+  std::stringstream file;
+  w.save(file);
+  return World::load(file);
 }
 
 // Centre of mass of one material's particles.

@@ -257,7 +257,7 @@ void apply_operator(const System& sys, const std::vector<float>& v, std::vector<
 
 // Jacobi-preconditioned conjugate gradients, serial and in a fixed order, so
 // that the potential is the same for any thread count. x is the start and the result.
-int solve(const System& sys, std::vector<float>& x) {
+void solve(const System& sys, std::vector<float>& x) {
   const size_t m = sys.cell.size();
   std::vector<float> r(m), z(m), q(m), aq(m);
   apply_operator(sys, x, aq);
@@ -293,7 +293,6 @@ int solve(const System& sys, std::vector<float>& x) {
     for (size_t k = 0; k < m; ++k)
       q[k] = z[k] + beta * q[k];
   }
-  return it;
 }
 
 // The gradient of the B-spline interpolant of the potential at (x, y) (the
@@ -357,7 +356,6 @@ void project_density(WorldState& s, float dt) {
     inv_mass[m] = 1000.0f * s.settings.spacing * s.settings.spacing / s.mc[m].mass;
   collect_solids(s, grid, engine, g.solids);
   splat(s, grid, g.solids, inv_mass, g);
-  g.last_iterations = 0;
   if (!build_system(grid, g, g.system)) return;
   // Start from the last substep's potential in this step (zero in a new step,
   // so that a saved state needs none of it).
@@ -365,7 +363,7 @@ void project_density(WorldState& s, float dt) {
   if (g.psi.size() == grid.cells())
     for (size_t k = 0; k < x.size(); ++k)
       x[k] = g.psi[g.system.cell[k]];
-  g.last_iterations = solve(g.system, x);
+  solve(g.system, x);
   g.psi.assign(grid.cells(), 0.0f);
   for (size_t k = 0; k < x.size(); ++k)
     g.psi[g.system.cell[k]] = x[k];

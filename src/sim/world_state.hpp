@@ -243,7 +243,6 @@ struct DensityProjection {
   ProjectionSystem system;
   std::vector<float> fill, beta, psi;
   std::vector<float> chunk_fill, chunk_beta;  // the splat's partial sums, per chunk of particles
-  int last_iterations = 0;
 };
 
 // The passes' working arrays, rebuilt every substep, each under the name of
