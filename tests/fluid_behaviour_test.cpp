@@ -136,6 +136,31 @@ TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
   EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
 }
 
+// Archimedes at the particle scale: a blob of oil (600 kg/m^3) released at the
+// bottom of a pool of mercury (13,546) is pushed up by the mercury's pressure
+// with some 22 times its weight, so within 2 s it must have left the pool's
+// lower half. With the pair terms split in inverse proportion to mass a light
+// particle among heavy ones felt a push of at most twice its weight whatever
+// the contrast, and the blob stayed on the floor (MODEL.md section 4). The
+// walls are mirror images, as in the layered scenes: Clavet's walls pin a
+// film of the lightest fluid to the floor (section 7).
+TEST(FluidBehaviour, ABlobOfOilReleasedInMercuryRises) {
+  WorldConfig c = make_config(0.8f, 0.8f);
+  c.settings.mirror_walls = true;
+  const float depth = 0.4f;
+  const int mercury = material_index("mercury");
+  add_rectangle(c, mercury, 0.0f, 0.0f, 0.32f, depth);  // the pool, around the blob
+  add_rectangle(c, mercury, 0.48f, 0.0f, 0.8f, depth);
+  add_rectangle(c, mercury, 0.32f, 0.0f, 0.48f, 0.04f);
+  add_rectangle(c, mercury, 0.32f, 0.16f, 0.48f, depth);
+  add_rectangle(c, material_index("oil"), 0.32f, 0.04f, 0.48f, 0.16f);
+  World w(c);
+  const int oil = material_index("oil");
+  run_seconds(w, 2.0);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  EXPECT_GT(material_center(w, oil).y, 0.5f * depth);
+}
+
 // A world that blows up is stopped and reported. On the way its speeds are
 // huge, so the adaptive substep count asks for far more than its maximum, and
 // the count is clamped before it becomes an int (out of range, that cast is

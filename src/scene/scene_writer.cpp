@@ -313,7 +313,7 @@ std::string save_scene(const World& world, const std::string& name) {
   Json domain = {{"width", number(set.width)}, {"height", number(set.height)}};
   if (set.wall_friction >= 0) domain["friction"] = number(set.wall_friction);
   if (set.wall_stickiness >= 0) domain["stickiness"] = number(set.wall_stickiness);
-  if (set.mirror_walls) domain["mirror_walls"] = true;
+  if (set.mirror_walls != WorldSettings{}.mirror_walls) domain["mirror_walls"] = set.mirror_walls;
   doc["domain"] = std::move(domain);
   doc["gravity"] = vec2(set.gravity);
   doc["time_step"] = number(set.time_step);

@@ -142,8 +142,10 @@ void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& bou
 // the walls' mirror images when mirror_walls is on (section 7). A net pull
 // from the body is scaled by the material's attraction factor, as a pair's.
 void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
-                               const float* x, const float* y, const float* pressure,
-                               const float* pressure_near, float dt2, float* dx, float* dy) {
+                               const float* x, const float* y, const PassPressureArrays& pressures,
+                               float dt2, float* dx, float* dy) {
+  const float* pressure = pressures.pressure;
+  const float* pressure_near = pressures.pressure_near;
   if (!boundary.empty() && boundary.body[i] >= 0) {
     const BoundaryTable& t = in.derived.boundary_table;
     const float dist = boundary.distance[i];
@@ -157,7 +159,7 @@ void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boun
     *dy += boundary.push_y[i];
   }
   if (in.settings.mirror_walls && near_a_wall(in.settings, x[i], y[i])) {
-    const Vec2 wall = wall_image_push(in, i, x, y, pressure, pressure_near, dt2);
+    const Vec2 wall = wall_image_push(in, i, x, y, pressures, dt2);
     *dx += wall.x;
     *dy += wall.y;
   }

@@ -8,9 +8,15 @@
 // paper, particle i pushes every neighbour j by D = dt^2 (P_i (1 - q) + P_near_i
 // (1 - q)^2) r_ij, half to each side (lines 18-20); summed over both particles of
 // a pair this is D_ij = dt^2 ((P_i + P_j)(1 - q) + (P_near_i + P_near_j)(1 - q)^2),
-// which here is split in inverse proportion to mass: x_i -= D_ij m_j / (m_i + m_j)
-// (MODEL.md section 4). Each particle gathers from the state at the start of the
-// pass (Jacobi), so the result does not depend on the order or thread count.
+// which each particle of one material takes half of. Where materials mix each
+// particle's pressures are weighted by its pressure mass M_i
+// (relaxation_pressure_mass), the pair's term is the impulse
+// J_ij = dt^2 / 2 ((M_i P_i + M_j P_j)(1 - q) + (M_i P_near_i + M_j P_near_j)(1 - q)^2),
+// and each particle moves by it over its own mass: the pressure is continuous
+// across an interface, and a light particle among heavy ones feels Archimedes'
+// force (MODEL.md section 4). Each particle gathers from the state at the start
+// of the pass (Jacobi), so the result does not depend on the order or thread
+// count.
 //
 // A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
 // material's surface tension, and between different materials their cohesion,
@@ -156,43 +162,81 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const float* pmass = padded.mass.data();
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
   const vfloat zero = simd::splat(0.0f);
+  const float coincident = kCoincidentFraction * h;
+  const vfloat coincident_v = simd::splat(coincident);
+  // With several materials each particle's pressures act with its pressure
+  // mass (pressure_mass below), padded with zeros for the eight-wide loads.
+  scratch.pressure_force.resize(one_material ? 0 : n + simd::kLanes);
+  scratch.pressure_force_near.resize(one_material ? 0 : n + simd::kLanes);
+  float* force = scratch.pressure_force.data();
+  float* force_near = scratch.pressure_force_near.data();
 
-  {
-    // Pass 1: density and near-density, each pair once. Both particles of a pair
-    // get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are summed
-    // into pressure and pressure_near, which hold the densities until the
-    // pressures replace them below.
-    ScratchArena::Lease density_below(arena, 2, n);  // the sweep's sums from the row below
-    float* rho_below = density_below[0];
-    float* rho_near_below = density_below[1];
-    const PairSums<2> densities{{pressure, pressure_near}, {rho_below, rho_near_below}};
-    sweep_pairs_once<2>(in.grid, in.pool, densities, [&](uint32_t i) {
+  with_flag(one_material, [&](auto one_material_flag) {
+    constexpr bool kOneMaterial = decltype(one_material_flag)::value;
+    // Pass 1: density and near-density, each pair once. Both particles of a
+    // pair get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are
+    // summed into pressure and pressure_near, which hold the densities until
+    // the pressures replace them below. With several materials three more
+    // sums give each particle's pressure mass: sum_j (1 - q)^2 / m_j and the
+    // vector sum_j (1 - q) r_ij_hat, the density's gradient.
+    constexpr int K = kOneMaterial ? 2 : 5;
+    ScratchArena::Lease below(arena, K, n);  // the sweep's sums from the row below
+    ScratchArena::Lease mass_sums(arena, K - 2, n);
+    PairSums<K> densities;
+    for (int k = 0; k < K; ++k) {
+      densities.row[k] = k == 0 ? pressure : k == 1 ? pressure_near : mass_sums[k - 2];
+      densities.below[k] = below[k];
+    }
+    sweep_pairs_once<K>(in.grid, in.pool, densities, [&](uint32_t i) {
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
+      const vfloat inv_mass_i = simd::splat(1.0f / mass[mat[i]]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
         const vint on = valid & (r2 < h2v);
-        const vfloat a = simd::select(on, one - simd::sqrt(r2) * inv_hv, zero);  // 1 - q
+        const vfloat r = simd::sqrt(r2);
+        const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q
         const vfloat a2 = a * a;
         to_i[0] = to_j[0] = a2;      // Alg. 2 line 8
         to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
+        if constexpr (!kOneMaterial) {
+          to_i[2] = a2 / simd::load(pmass + j);
+          to_j[2] = a2 * inv_mass_i;
+          const vfloat a_over_r = a / simd::max(r, coincident_v);
+          to_i[3] = a_over_r * dx;
+          to_j[3] = -to_i[3];
+          to_i[4] = a_over_r * dy;
+          to_j[4] = -to_i[4];
+        }
       };
     });
     in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
-        float rho_i = pressure[i] + rho_below[i];
-        float rho_near_i = pressure_near[i] + rho_near_below[i];
+        float rho_i = pressure[i] + below[0][i];
+        float rho_near_i = pressure_near[i] + below[1][i];
+        float pressure_mass = 0;
+        if constexpr (!kOneMaterial) {
+          const float gx = mass_sums[1][i] + below[3][i], gy = mass_sums[2][i] + below[4][i];
+          pressure_mass = relaxation_pressure_mass(
+              mass[mat[i]], rho_i, mass_sums[0][i] + below[2][i], gx * gx + gy * gy);
+        }
         if (near_bodies || mirror_walls)
           add_boundary_density(in, boundary, i, x, y, &rho_i, &rho_near_i);
         pass_pressures(i, in.derived.mc[mat[i]], rho_i, rho_near_i, &pressure[i],
                        &pressure_near[i]);
+        if constexpr (!kOneMaterial) {
+          force[i] = pressure_mass * pressure[i];
+          force_near[i] = pressure_mass * pressure_near[i];
+        }
       }
     });
+  });
+  if (!one_material) {
+    std::fill(scratch.pressure_force.begin() + n, scratch.pressure_force.end(), 0.0f);
+    std::fill(scratch.pressure_force_near.begin() + n, scratch.pressure_force_near.end(), 0.0f);
   }
 
   // Pass 2: the displacements, each pair once.
-  const float coincident = kCoincidentFraction * h;
-  const vfloat coincident_v = simd::splat(coincident), dt2v = simd::splat(dt2);
   const vfloat half_dt2v = simd::splat(0.5f * dt2);
   const vfloat uniform_attraction = simd::splat(n > 0 ? attraction[mat[0] * nm + mat[0]] : 1.0f);
   ScratchArena::Lease displacement_below(arena, 2, n);
@@ -201,11 +245,16 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const PairSums<2> displacements{{out.disp_x.data(), out.disp_y.data()}, {dx_below, dy_below}};
   with_flag(one_material, [&](auto one_material_flag) {
     constexpr bool kOneMaterial = decltype(one_material_flag)::value;
+    // One material: each particle's pressures as the paper has them. Several:
+    // the pressures times the pressure masses, so that the pair's term is an
+    // impulse, which each particle takes over its own mass.
+    const float* p = kOneMaterial ? pressure : force;
+    const float* p_near = kOneMaterial ? pressure_near : force_near;
     sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
-      const vfloat p_i = simd::splat(pressure[i]), p_near_i = simd::splat(pressure_near[i]);
-      const vfloat mass_i = simd::splat(mass[mi]);
+      const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
+      const vfloat inv_mass_i = simd::splat(1.0f / mass[mi]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
@@ -213,12 +262,13 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         const vint on = valid & (r2 < h2v);
         const vfloat inv_r = one / simd::max(r, coincident_v);
         const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
-        // Alg. 2 line 18, both particles' pressures: D_ij
-        // One material: D/2 at once, the 1/2 folded into dt^2 (a power of two,
-        // so the same float as halving D after; a multiplication less per pair).
-        vfloat d = (kOneMaterial ? half_dt2v : dt2v) *
-                   ((p_i + simd::load(pressure + j)) * a +
-                    (p_near_i + simd::load(pressure_near + j)) * a * a);
+        // Alg. 2 line 18, both particles' pressures: D_ij, of which each
+        // particle of one material gets half (the 1/2 folded into dt^2: a
+        // power of two, so the same float as halving D after). With several
+        // materials the same sum of the pressure-mass-weighted pressures is
+        // the pair's impulse J_ij.
+        vfloat d = half_dt2v *
+                   ((p_i + simd::load(p + j)) * a + (p_near_i + simd::load(p_near + j)) * a * a);
         vfloat attract = uniform_attraction;
         if constexpr (!kOneMaterial) {
           for (int k = 0; k < simd::kLanes; ++k)
@@ -236,18 +286,28 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
             uy[k] = u.y;
           }
         }
-        // lines 19-20, mass-aware; half each for equal masses (the paper's D/2)
-        opposite_pair_terms<kOneMaterial>(d, ux, uy, mass_i, pmass, j, to_i, to_j);
+        // lines 19-20: half each for one material (the paper's D/2); with
+        // several, the impulse over each particle's own mass
+        vfloat share_i = d, share_j = d;
+        if constexpr (!kOneMaterial) {
+          share_i = d * inv_mass_i;
+          share_j = d / simd::load(pmass + j);
+        }
+        to_i[0] = -share_i * ux;
+        to_i[1] = -share_i * uy;
+        to_j[0] = share_j * ux;
+        to_j[1] = share_j * uy;
       };
     });
   });
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
+  const PassPressureArrays pressure_arrays{pressure, pressure_near, one_material ? nullptr : force,
+                                           one_material ? nullptr : force_near};
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
-      add_boundary_displacement(in, boundary, i, x, y, pressure, pressure_near, dt2, &dx_sum,
-                                &dy_sum);
+      add_boundary_displacement(in, boundary, i, x, y, pressure_arrays, dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

@@ -14,9 +14,13 @@
 // paper, particle i pushes every neighbour j by D = dt^2 (P_i (1 - q) + P_near_i
 // (1 - q)^2) r_ij, half to each side (lines 18-20); summed over both particles of
 // a pair this is D_ij = dt^2 ((P_i + P_j)(1 - q) + (P_near_i + P_near_j)(1 - q)^2),
-// which here is split in inverse proportion to mass: x_i -= D_ij m_j / (m_i + m_j)
-// (MODEL.md section 4). Each particle gathers from the state at the start of the
-// pass (Jacobi), so the result does not depend on the order or thread count.
+// which each particle of one material takes half of. Where materials mix each
+// particle's pressures are weighted by its pressure mass M_i
+// (relaxation_pressure_mass), the pair's term is the impulse
+// J_ij = dt^2 / 2 ((M_i P_i + M_j P_j)(1 - q) + (M_i P_near_i + M_j P_near_j)(1 - q)^2),
+// and each particle moves by it over its own mass (MODEL.md section 4). Each
+// particle gathers from the state at the start of the pass (Jacobi), so the
+// result does not depend on the order or thread count.
 //
 // A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
 // material's surface tension, and between different materials their cohesion,
@@ -44,8 +48,12 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   const uint32_t* id = in.p.id.data();
   scratch.pressure.resize(n);
   scratch.pressure_near.resize(n);
+  scratch.pressure_force.resize(n);
+  scratch.pressure_force_near.resize(n);
   float* pressure = scratch.pressure.data();
   float* pressure_near = scratch.pressure_near.data();
+  float* force = scratch.pressure_force.data();
+  float* force_near = scratch.pressure_force_near.data();
   out.disp_x.resize(n);
   out.disp_y.resize(n);
   const bool near_bodies = !boundary.empty();
@@ -53,19 +61,30 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
 
   const std::vector<float> mass = material_masses(in.derived.mc);
   const float* attraction = in.derived.pair_attraction.data();
+  const float coincident = kCoincidentFraction * h;
+  bool one_material = true;
+  for (size_t i = 1; i < n; ++i)
+    one_material = one_material && mat[i] == mat[0];
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const float xi = x[i], yi = y[i];
-      float rho = 0, rho_near = 0;
+      float rho = 0, rho_near = 0, weighted_density = 0, gx = 0, gy = 0;
       for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
         for (uint32_t j = b; j < e; ++j) {
           const float dx = x[j] - xi, dy = y[j] - yi, r2 = dx * dx + dy * dy;
-          const float a = (r2 < h2 && j != i) ? 1.0f - std::sqrt(r2) * inv_h : 0.0f;  // 1 - q
-          rho += a * a;           // Alg. 2 line 8
-          rho_near += a * a * a;  // Alg. 2 line 9
+          const float r = std::sqrt(r2);
+          const float a = (r2 < h2 && j != i) ? 1.0f - r * inv_h : 0.0f;  // 1 - q
+          rho += a * a;                                                   // Alg. 2 line 8
+          rho_near += a * a * a;                                          // Alg. 2 line 9
+          weighted_density += a * a / mass[mat[j]];
+          const float a_over_r = a / (r > coincident ? r : coincident);
+          gx += a_over_r * dx;
+          gy += a_over_r * dy;
         }
       });
+      const float pressure_mass =
+          relaxation_pressure_mass(mass[mat[i]], rho, weighted_density, gx * gx + gy * gy);
       if (near_bodies || mirror_walls) add_boundary_density(in, boundary, i, x, y, &rho, &rho_near);
       const MaterialConstants& m = in.derived.mc[mat[i]];
       // The first iteration's normalisation (RelaxationPolicy)
@@ -75,27 +94,28 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
               : 1.0f;
       pressure[i] = m.k * (rho - m.rho0) * scale;      // Alg. 2 line 11
       pressure_near[i] = m.k_near * rho_near * scale;  // Alg. 2 line 12
+      force[i] = pressure_mass * pressure[i];
+      force_near[i] = pressure_mass * pressure_near[i];
     }
   });
 
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
-  const float coincident = kCoincidentFraction * h;
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
       const float mass_i = mass[mi], xi = x[i], yi = y[i];
-      const float p_i = pressure[i], p_near_i = pressure_near[i];
+      const float f_i = force[i], f_near_i = force_near[i];
       float dx_sum = 0, dy_sum = 0;
       int coincident_pairs = 0;
       // D_ij for one pair, given its direction (ux, uy) and 1 - q.
       auto share = [&](uint32_t j, float a) {
         const size_t mj = mat[j];
-        // Alg. 2 line 18, both particles' pressures: D_ij
-        float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
+        // Alg. 2 line 18, both particles' pressures: the pair's impulse J_ij
+        float d = 0.5f * dt2 * ((f_i + force[j]) * a + (f_near_i + force_near[j]) * a * a);
         const float attract = attraction[mi * nm + mj];
         d = d < 0 ? d * attract : d;
-        return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, mass-aware
+        return d / mass_i;  // lines 19-20: over the particle's own mass
       };
       for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
         for (uint32_t j = b; j < e; ++j) {
@@ -123,8 +143,10 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
         });
       }
       // Scalar in both passes: shared, not compared.
-      add_boundary_displacement(in, boundary, i, x, y, pressure, pressure_near, dt2, &dx_sum,
-                                &dy_sum);
+      add_boundary_displacement(in, boundary, i, x, y,
+                                {pressure, pressure_near, one_material ? nullptr : force,
+                                 one_material ? nullptr : force_near},
+                                dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

@@ -8,7 +8,8 @@
 // them, each image j' of a neighbour j (reflected in one wall, or in two near
 // a corner) adds its kernel to the density and near-density of i (Alg. 2
 // lines 8-9) and pushes i as the pair (i, j') would (line 18, with j's
-// pressures and mass), when the pair pushes: an image that attracted would
+// pressures and mass; where materials mix, as the impulse of their pressure
+// masses over i's mass), when the pair pushes: an image that attracted would
 // make every wall wet, where Clavet's walls hold fluid only by stickiness.
 // Only where there is fluid is there an image, so a free surface meeting a
 // wall stays free. The walls are fixed: the image's share of the push goes
@@ -85,7 +86,11 @@ void add_wall_images(const NeighbourPassInputs& in, size_t i, const float* x, co
 }
 
 Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
-                     const float* pressure, const float* pressure_near, float dt2) {
+                     const PassPressureArrays& pressures, float dt2) {
+  const float* pressure = pressures.pressure;
+  const float* pressure_near = pressures.pressure_near;
+  const float* force = pressures.force;
+  const float* force_near = pressures.force_near;
   const float inv_h = 1.0f / in.settings.h;
   const std::vector<MaterialConstants>& mc = in.derived.mc;
   const size_t mi = in.p.material[i];
@@ -94,11 +99,15 @@ Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, co
   for_each_image(in, i, x, y, [&](uint32_t j, float dx, float dy, float r2) {
     const size_t mj = in.p.material[j];
     const float r = std::sqrt(r2), a = 1.0f - r * inv_h;
-    // Alg. 2 line 18 for the pair (i, j'), with j's pressures
-    float d =
-        dt2 * ((pressure[i] + pressure[j]) * a + (pressure_near[i] + pressure_near[j]) * a * a);
+    // Alg. 2 line 18 for the pair (i, j'), with j's pressures; where materials
+    // mix, the pair's impulse over i's mass (density_relaxation.cpp)
+    const float d =
+        force ? 0.5f * dt2 * ((force[i] + force[j]) * a + (force_near[i] + force_near[j]) * a * a) /
+                    mass_i
+              : dt2 * ((pressure[i] + pressure[j]) * a +
+                       (pressure_near[i] + pressure_near[j]) * a * a);
     if (d <= 0) return;  // images push only: a wall holds fluid by its stickiness (6.2)
-    const float share = d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20, mass-aware
+    const float share = force ? d : d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20
     push.x -= share * dx / r;
     push.y -= share * dy / r;
   });

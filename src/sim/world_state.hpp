@@ -75,6 +75,25 @@ inline float relaxation_softening(float dt2_kappa) {
   return 1.0f + kJacobiCoupling * std::max(0.0f, dt2_kappa - kPapersPassLimit);
 }
 
+// The mass a particle's pressures act with where materials mix (MODEL.md
+// section 4, "Fluids of different densities"): the denominator of
+// position-based fluids (Macklin and Mueller 2013, eq. 9) with each gradient
+// weighted by its particle's inverse mass, sum_k w_k |grad_k rho_i|^2, over
+// the same sum with unit weights. The density rho_i = sum_j (1 - q)^2 has
+// grad_j rho_i proportional to (1 - q) r_ij_hat and grad_i rho_i to their sum
+// g_i, so with weighted_density = sum_j (1 - q)^2 / m_j
+//     M_i = (|g_i|^2 + rho_i) / (|g_i|^2 / m_i + weighted_density).
+// It is m for a particle among its own kind, and the pressure M_i P_i is then
+// continuous across an interface (an impulse, which each side takes over its
+// own mass: Archimedes' force on a light particle in a heavy fluid), while a
+// particle's pressure changes its own density as fast as in one material, so
+// the normalisation's bound (pressure_response) holds unchanged.
+inline float relaxation_pressure_mass(float mass_i, float rho_pairs, float weighted_density,
+                                      float gradient2) {
+  const float denominator = gradient2 / mass_i + weighted_density;
+  return denominator > 0 ? (gradient2 + rho_pairs) / denominator : mass_i;
+}
+
 // An obstacle as the solver sees it: a box (segments become thin boxes) or a
 // circle, already grown by the particle collision radius.
 struct ObstacleShape {
@@ -219,6 +238,7 @@ struct BodyBoundary {
 // acceleration).
 struct RelaxationScratch {
   std::vector<float> pressure, pressure_near;
+  std::vector<float> pressure_force, pressure_force_near;  // times the pressure mass
   std::vector<float> applied_pressure, applied_pressure_near;
   std::vector<float> last_increment, last_increment_near;
 };
@@ -443,12 +463,21 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
 // images for particle i (body_boundary.cpp).
 void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
                           const float* x, const float* y, float* rho, float* rho_near);
+// A relaxation pass's pressures as its pair terms read them: P and P_near, and
+// where materials mix the same times each particle's pressure mass
+// (relaxation_pressure_mass; null with one material).
+struct PassPressureArrays {
+  const float* pressure;
+  const float* pressure_near;
+  const float* force = nullptr;
+  const float* force_near = nullptr;
+};
 // Adds to (dx, dy) the push of the body boundary and then of the wall images
 // on particle i, with the pass's pressures; fills boundary.push_x/y[i] near a
 // body (body_boundary.cpp).
 void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
-                               const float* x, const float* y, const float* pressure,
-                               const float* pressure_near, float dt2, float* dx, float* dy);
+                               const float* x, const float* y, const PassPressureArrays& pressures,
+                               float dt2, float* dx, float* dy);
 // The domain walls as mirrors (WorldSettings::mirror_walls): the kernel sums
 // of the images of a particle's neighbours added to its density and
 // near-density, and their push (wall_boundary.cpp).
@@ -456,7 +485,7 @@ bool near_a_wall(const WorldSettings& set, float x, float y);
 void add_wall_images(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
                      float* rho, float* rho_near);
 Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
-                     const float* pressure, const float* pressure_near, float dt2);
+                     const PassPressureArrays& pressures, float dt2);
 
 // The bodies: Box2D's step, then each particle's collision with them, its
 // correction summed into corrections.corr and its reaction given to the body
