@@ -203,8 +203,10 @@ TEST(Bodies, ALightBodyReleasedUnderWaterRises) {
   EXPECT_LT(lo.y, surface);  // and floats in it, not above it
 }
 
-// A cork of density 800 dropped onto oil (600) over water (1000) sinks through
-// the oil and comes to rest on the water: partly in each.
+// A cork of density 800 dropped onto a light oil (600, the scene's) over water
+// (1000) sinks through the oil and comes to rest on the water: partly in each.
+// With the built-in oil of 900 a cork of 960 or 980 stays in the oil, held by
+// the rest state's yield stress (MODEL.md section 4).
 TEST(Bodies, ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface) {
   WorldConfig c = load_scene("interface_float").config;
   c.threads = 2;

@@ -117,11 +117,14 @@ TEST(FluidBehaviour, ViscosityDoesNotDependOnTheNeighbourCount) {
   EXPECT_NEAR(many / few, 1.0, 0.15) << few << " against " << many << " per second";
 }
 
+// Water (1000 kg/m^3) poured onto oil (900) sinks through it: within 10 s the
+// oil's centre of mass is above the water's.
 TEST(FluidBehaviour, TwoFluidsTurnOver) {
   World w = world_from_scene("two_fluids");
   const int oil = material_index("oil"), water = material_index("water");
+  ASSERT_EQ(w.materials()[oil].density, 900.0f);                      // a real oil
   EXPECT_LT(material_center(w, oil).y, material_center(w, water).y);  // starts wrong way up
-  run_seconds(w, 6.0);
+  run_seconds(w, 10.0);
   ASSERT_FALSE(w.failed()) << w.failure().reason;
   EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
 }
@@ -136,9 +139,9 @@ TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
   EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
 }
 
-// Archimedes at the particle scale: a blob of oil (600 kg/m^3) released at the
+// Archimedes at the particle scale: a blob of oil (900 kg/m^3) released at the
 // bottom of a pool of mercury (13,546) is pushed up by the mercury's pressure
-// with some 22 times its weight, so within 2 s it must have left the pool's
+// with some 15 times its weight, so within 2 s it must have left the pool's
 // lower half. With the pair terms split in inverse proportion to mass a light
 // particle among heavy ones felt a push of at most twice its weight whatever
 // the contrast, and the blob stayed on the floor (MODEL.md section 4). The

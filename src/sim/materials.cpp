@@ -23,10 +23,10 @@ Material make_oil() {
   Material m;
   m.name = "oil";
   m.color = {0.95f, 0.75f, 0.15f};
-  // Lighter than real oils (about 900): a fluid at rest here holds a small yield
-  // stress (MODEL.md section 4), and water dropped on oil of 900 stays trapped
-  // above it; at 800 it turns over, at 600 with a margin.
-  m.density = 600.0f;
+  // A real oil's density (olive oil 910, mineral oils 850 to 900). The fluids
+  // sort by it through the pressure masses of the relaxation (MODEL.md
+  // section 4, "Fluids of different densities").
+  m.density = 900.0f;
   m.viscosity_linear = 0.003f;
   return m;
 }
