@@ -39,15 +39,20 @@ TEST_P(Determinism, SameStateHashFor1_2_3And8Threads) {
   EXPECT_EQ(hash_after_steps(8, GetParam(), 12), one);
 }
 
+// Water alone, and oil beside water: the relaxation's one-material path and
+// its pressure masses where materials mix, with the wall images of each.
 TEST(Determinism, SameStateHashForAnyThreadCountWithMirrorWalls) {
-  const uint64_t one = hash_after_steps(1, "water", 12, true);
-  EXPECT_EQ(hash_after_steps(2, "water", 12, true), one);
-  EXPECT_EQ(hash_after_steps(3, "water", 12, true), one);
-  EXPECT_NE(hash_after_steps(1, "water", 12, false), one);  // and the walls do act
+  for (const char* material : {"water", "oil"}) {
+    SCOPED_TRACE(material);
+    const uint64_t one = hash_after_steps(1, material, 12, true);
+    EXPECT_EQ(hash_after_steps(2, material, 12, true), one);
+    EXPECT_EQ(hash_after_steps(3, material, 12, true), one);
+    EXPECT_NE(hash_after_steps(1, material, 12, false), one);  // and the walls do act
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(FluidAndSpringMaterials, Determinism,
-                         ::testing::Values("water", "slime", "jelly"));
+                         ::testing::Values("water", "mercury", "slime", "jelly"));
 
 TEST(Determinism, TheHashSeesEveryChange) {
   WorldConfig c = make_config(1.0f, 1.0f);
