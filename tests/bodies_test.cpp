@@ -120,12 +120,17 @@ TEST(Bodies, ADenseBoxSinksToTheFloor) {
 // The water's density is what the pool holds: its particles' mass over the
 // area under the free surface that is not a body. The pool is compressed by
 // its own weight, some 6% in this soft fluid, and the displaced water weighs
-// that much more than at the rest density of 1000.
+// that much more than at the rest density of 1000; against 1000 itself each
+// fraction must be within the 0.05.
 TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
   WorldConfig c = load_scene("floating_boxes").config;
   c.threads = 2;
   World w(c);
-  run_seconds(w, 8.0);
+  run_seconds(w, 7.0);
+  std::vector<Vec2> before;
+  for (const BodyState& b : w.bodies())
+    before.push_back(b.position);
+  run_seconds(w, 1.0);
   ASSERT_FALSE(w.failed()) << w.failure().reason;
   const float surface = free_surface(w, 0.25f);
   ASSERT_EQ(w.bodies().size(), 3u);
@@ -137,14 +142,20 @@ TEST(Bodies, FloatingBoxesRestAtTheirArchimedesDepths) {
   const double water_density = water_mass / water_area;
   EXPECT_GT(water_density, 1000.0);  // compressed, not expanded
   EXPECT_LT(water_density, 1100.0);
-  for (const BodyState& b : w.bodies()) {
+  for (size_t k = 0; k < w.bodies().size(); ++k) {
+    const BodyState& b = w.bodies()[k];
     const std::vector<Vec2> corners = box_corners(b);
     const double submerged =
         area_below(corners, surface) / (4.0 * b.def.half_extents.x * b.def.half_extents.y);
     EXPECT_NEAR(submerged, b.def.density / water_density, 0.1)
         << b.def.name << " in water of " << water_density << " kg/m^3";
-    // Settled, bar the ripples still crossing the pool (2-3 cm/s at 8 s).
-    EXPECT_LT(std::hypot(b.linear_velocity.x, b.linear_velocity.y), 0.05f) << b.def.name;
+    EXPECT_NEAR(submerged, b.def.density / 1000.0, 0.05) << b.def.name;
+    // Settled: over the last second it moved less than a centimetre, bar the
+    // ripples still crossing the pool. (Its velocity reads 2 to 5 cm/s at
+    // rest: the contacts' impulse of a substep over the body's mass, which
+    // the boundary's pull takes back the next; MODEL.md section 4, item 10.)
+    const Vec2 moved{b.position.x - before[k].x, b.position.y - before[k].y};
+    EXPECT_LT(std::hypot(moved.x, moved.y), 0.01f) << b.def.name;
   }
 }
 
