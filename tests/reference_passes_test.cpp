@@ -74,6 +74,14 @@ TEST_P(ReferencePasses, RelaxationWithMirrorWallsMatchesTheScalarReference) {
   expect_relaxation_matches_the_reference(w);
 }
 
+// Where materials mix, the pair terms split in inverse proportion to mass
+// instead of the pressure masses (and one material, where both are the paper's).
+TEST_P(ReferencePasses, MassSplitRelaxationMatchesTheScalarReference) {
+  World w = world_in_motion(GetParam(), 30,
+                            {"relaxation.pressure_masses=false", "domain.mirror_walls=true"});
+  expect_relaxation_matches_the_reference(w);
+}
+
 TEST_P(ReferencePasses, ViscosityMatchesTheScalarReference) {
   World w = world_in_motion(GetParam(), 30);
   detail::WorldState& s = w.state();

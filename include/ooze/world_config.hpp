@@ -146,6 +146,14 @@ struct RelaxationPolicy {
   // their inverse mass, so that the pressure reaches across the whole fluid
   // in one substep (MODEL.md section 9, item 12). 0: off.
   float projection_cell = 0.0f;
+  // Where materials of different densities mix: each particle's pressures act
+  // with its pressure mass and the pair's term is an impulse over each
+  // particle's own mass, so the pressure is continuous across an interface
+  // and a light particle feels Archimedes' force (MODEL.md section 4,
+  // "Fluids of different densities"). false: each pair's D_ij split in inverse
+  // proportion to mass, the relaxation of sessions 1 to 13. One material runs
+  // the paper's pass either way.
+  bool pressure_masses = true;
 };
 
 // The narrowest projection cell, in h: narrower cells hold too few particles

@@ -212,7 +212,8 @@ class SceneReader {
   void read_relaxation(const Json& v) {
     RelaxationPolicy& policy = settings().relaxation;
     ObjectReader o(values_, v, "relaxation",
-                   {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell"});
+                   {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell",
+                    "pressure_masses"});
     if (auto n =
             o.integer("iterations", Range{Range::Bound::kClosed, 1, Range::Bound::kClosed, 64}))
       policy.iterations = static_cast<int>(*n);
@@ -220,6 +221,7 @@ class SceneReader {
     if (auto t = o.number("tolerance", Range::at_least(1)))
       policy.tolerance = static_cast<float>(*t);
     if (auto b = o.boolean("chebyshev")) policy.chebyshev = *b;
+    if (auto b = o.boolean("pressure_masses")) policy.pressure_masses = *b;
     if (auto c = o.number("projection_cell", Range::at_least(0))) {
       if (*c > 0 && *c < kMinProjectionCell)
         log_.at_value("relaxation.projection_cell",

@@ -108,7 +108,8 @@ Json relaxation_json(const RelaxationPolicy& p) {
               {"normalised", p.normalised},
               {"tolerance", number(p.tolerance)},
               {"chebyshev", p.chebyshev},
-              {"projection_cell", number(p.projection_cell)}};
+              {"projection_cell", number(p.projection_cell)},
+              {"pressure_masses", p.pressure_masses}};
 }
 
 Json obstacle_json(const Obstacle& o) {

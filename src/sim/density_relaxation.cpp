@@ -14,9 +14,10 @@
 // J_ij = dt^2 / 2 ((M_i P_i + M_j P_j)(1 - q) + (M_i P_near_i + M_j P_near_j)(1 - q)^2),
 // and each particle moves by it over its own mass: the pressure is continuous
 // across an interface, and a light particle among heavy ones feels Archimedes'
-// force (MODEL.md section 4). Each particle gathers from the state at the start
-// of the pass (Jacobi), so the result does not depend on the order or thread
-// count.
+// force (MODEL.md section 4); with RelaxationPolicy::pressure_masses off D_ij
+// is split in inverse proportion to mass instead, x_i -= D_ij m_j / (m_i + m_j).
+// Each particle gathers from the state at the start of the pass (Jacobi), so the result does not
+// depend on the order or thread count.
 //
 // A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
 // material's surface tension, and between different materials their cohesion,
@@ -45,6 +46,7 @@
 // per-pair table lookups.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "pair_kernels.hpp"
 #include "pair_sweep.hpp"
@@ -70,6 +72,25 @@ float chebyshev_weight(float rho, int iteration) {
   for (int k = 1; k <= iteration; ++k)
     omega = k == 1 ? 2.0f / (2.0f - rho * rho) : 4.0f / (4.0f - rho * rho * omega);
   return omega;
+}
+
+// How a pair's term is shared between its particles (MODEL.md section 4): half
+// each for one material (the paper's); where materials mix, as an impulse of
+// the pressure-mass-weighted pressures over each particle's own mass, or with
+// RelaxationPolicy::pressure_masses off split in inverse proportion to mass.
+enum class PairMassLaw { kOneMaterial, kMassSplit, kPressureMasses };
+
+template <class F>
+void with_mass_law(PairMassLaw law, F&& f) {
+  using L = PairMassLaw;
+  switch (law) {
+    case L::kOneMaterial:
+      return f(std::integral_constant<L, L::kOneMaterial>{});
+    case L::kMassSplit:
+      return f(std::integral_constant<L, L::kMassSplit>{});
+    case L::kPressureMasses:
+      return f(std::integral_constant<L, L::kPressureMasses>{});
+  }
 }
 
 // The pressures a pass applies (Alg. 2 lines 11-12, and the iterations and
@@ -159,6 +180,10 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const std::vector<float> mass = material_masses(in.derived.mc);
   const float* attraction = in.derived.pair_attraction.data();
   const bool one_material = fill_padded_masses(in.p, in.derived.mc, in.pool, padded);
+  const PairMassLaw law = one_material             ? PairMassLaw::kOneMaterial
+                          : policy.pressure_masses ? PairMassLaw::kPressureMasses
+                                                   : PairMassLaw::kMassSplit;
+  const bool with_forces = law == PairMassLaw::kPressureMasses;
   const float* pmass = padded.mass.data();
   const vfloat h2v = simd::splat(h2), inv_hv = simd::splat(inv_h), one = simd::splat(1.0f);
   const vfloat zero = simd::splat(0.0f);
@@ -166,20 +191,20 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const vfloat coincident_v = simd::splat(coincident);
   // With several materials each particle's pressures act with its pressure
   // mass (pressure_mass below), padded with zeros for the eight-wide loads.
-  scratch.pressure_force.resize(one_material ? 0 : n + simd::kLanes);
-  scratch.pressure_force_near.resize(one_material ? 0 : n + simd::kLanes);
+  scratch.pressure_force.resize(with_forces ? n + simd::kLanes : 0);
+  scratch.pressure_force_near.resize(with_forces ? n + simd::kLanes : 0);
   float* force = scratch.pressure_force.data();
   float* force_near = scratch.pressure_force_near.data();
 
-  with_flag(one_material, [&](auto one_material_flag) {
-    constexpr bool kOneMaterial = decltype(one_material_flag)::value;
+  with_mass_law(law, [&](auto law_constant) {
+    constexpr bool kForces = decltype(law_constant)::value == PairMassLaw::kPressureMasses;
     // Pass 1: density and near-density, each pair once. Both particles of a
     // pair get the same (1 - q)^2 and (1 - q)^3 (Alg. 2 lines 8-9); they are
     // summed into pressure and pressure_near, which hold the densities until
-    // the pressures replace them below. With several materials three more
+    // the pressures replace them below. With pressure masses three more
     // sums give each particle's pressure mass: sum_j (1 - q)^2 / m_j and the
     // vector sum_j (1 - q) r_ij_hat, the density's gradient.
-    constexpr int K = kOneMaterial ? 2 : 5;
+    constexpr int K = kForces ? 5 : 2;
     ScratchArena::Lease below(arena, K, n);  // the sweep's sums from the row below
     ScratchArena::Lease mass_sums(arena, K - 2, n);
     PairSums<K> densities;
@@ -199,7 +224,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         const vfloat a2 = a * a;
         to_i[0] = to_j[0] = a2;      // Alg. 2 line 8
         to_i[1] = to_j[1] = a2 * a;  // Alg. 2 line 9
-        if constexpr (!kOneMaterial) {
+        if constexpr (kForces) {
           to_i[2] = a2 / simd::load(pmass + j);
           to_j[2] = a2 * inv_mass_i;
           const vfloat a_over_r = a / simd::max(r, coincident_v);
@@ -215,7 +240,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         float rho_i = pressure[i] + below[0][i];
         float rho_near_i = pressure_near[i] + below[1][i];
         float pressure_mass = 0;
-        if constexpr (!kOneMaterial) {
+        if constexpr (kForces) {
           const float gx = mass_sums[1][i] + below[3][i], gy = mass_sums[2][i] + below[4][i];
           pressure_mass = relaxation_pressure_mass(
               mass[mat[i]], rho_i, mass_sums[0][i] + below[2][i], gx * gx + gy * gy);
@@ -224,14 +249,14 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           add_boundary_density(in, boundary, i, x, y, &rho_i, &rho_near_i);
         pass_pressures(i, in.derived.mc[mat[i]], rho_i, rho_near_i, &pressure[i],
                        &pressure_near[i]);
-        if constexpr (!kOneMaterial) {
+        if constexpr (kForces) {
           force[i] = pressure_mass * pressure[i];
           force_near[i] = pressure_mass * pressure_near[i];
         }
       }
     });
   });
-  if (!one_material) {
+  if (with_forces) {
     std::fill(scratch.pressure_force.begin() + n, scratch.pressure_force.end(), 0.0f);
     std::fill(scratch.pressure_force_near.begin() + n, scratch.pressure_force_near.end(), 0.0f);
   }
@@ -243,18 +268,21 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   float* dx_below = displacement_below[0];
   float* dy_below = displacement_below[1];
   const PairSums<2> displacements{{out.disp_x.data(), out.disp_y.data()}, {dx_below, dy_below}};
-  with_flag(one_material, [&](auto one_material_flag) {
-    constexpr bool kOneMaterial = decltype(one_material_flag)::value;
-    // One material: each particle's pressures as the paper has them. Several:
-    // the pressures times the pressure masses, so that the pair's term is an
-    // impulse, which each particle takes over its own mass.
-    const float* p = kOneMaterial ? pressure : force;
-    const float* p_near = kOneMaterial ? pressure_near : force_near;
+  const vfloat dt2v = simd::splat(dt2);
+  with_mass_law(law, [&](auto law_constant) {
+    constexpr PairMassLaw kLaw = decltype(law_constant)::value;
+    constexpr bool kOneMaterial = kLaw == PairMassLaw::kOneMaterial;
+    constexpr bool kForces = kLaw == PairMassLaw::kPressureMasses;
+    // With pressure masses the pressures times the pressure masses, so that
+    // the pair's term is an impulse, which each particle takes over its own
+    // mass; otherwise the pressures as the paper has them.
+    const float* p = kForces ? force : pressure;
+    const float* p_near = kForces ? force_near : pressure_near;
     sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
-      const vfloat inv_mass_i = simd::splat(1.0f / mass[mi]);
+      const vfloat mass_i = simd::splat(mass[mi]), inv_mass_i = simd::splat(1.0f / mass[mi]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
@@ -264,10 +292,10 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         const vfloat a = simd::select(on, one - r * inv_hv, zero);  // 1 - q, 0 beyond h
         // Alg. 2 line 18, both particles' pressures: D_ij, of which each
         // particle of one material gets half (the 1/2 folded into dt^2: a
-        // power of two, so the same float as halving D after). With several
-        // materials the same sum of the pressure-mass-weighted pressures is
-        // the pair's impulse J_ij.
-        vfloat d = half_dt2v *
+        // power of two, so the same float as halving D after). With pressure
+        // masses the same half sum of the weighted pressures is the pair's
+        // impulse J_ij.
+        vfloat d = (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
                    ((p_i + simd::load(p + j)) * a + (p_near_i + simd::load(p_near + j)) * a * a);
         vfloat attract = uniform_attraction;
         if constexpr (!kOneMaterial) {
@@ -287,11 +315,13 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           }
         }
         // lines 19-20: half each for one material (the paper's D/2); with
-        // several, the impulse over each particle's own mass
+        // pressure masses the impulse over each particle's own mass
         vfloat share_i = d, share_j = d;
-        if constexpr (!kOneMaterial) {
+        if constexpr (kForces) {
           share_i = d * inv_mass_i;
           share_j = d / simd::load(pmass + j);
+        } else if constexpr (!kOneMaterial) {
+          mass_shares<false>(d, mass_i, pmass, j, &share_i, &share_j);
         }
         to_i[0] = -share_i * ux;
         to_i[1] = -share_i * uy;
@@ -302,8 +332,8 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   });
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
-  const PassPressureArrays pressure_arrays{pressure, pressure_near, one_material ? nullptr : force,
-                                           one_material ? nullptr : force_near};
+  const PassPressureArrays pressure_arrays{pressure, pressure_near, with_forces ? force : nullptr,
+                                           with_forces ? force_near : nullptr};
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];

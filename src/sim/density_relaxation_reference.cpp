@@ -18,7 +18,9 @@
 // particle's pressures are weighted by its pressure mass M_i
 // (relaxation_pressure_mass), the pair's term is the impulse
 // J_ij = dt^2 / 2 ((M_i P_i + M_j P_j)(1 - q) + (M_i P_near_i + M_j P_near_j)(1 - q)^2),
-// and each particle moves by it over its own mass (MODEL.md section 4). Each
+// and each particle moves by it over its own mass (MODEL.md section 4); with
+// RelaxationPolicy::pressure_masses off, D_ij is split in inverse proportion
+// to mass, x_i -= D_ij m_j / (m_i + m_j). Each
 // particle gathers from the state at the start of the pass (Jacobi), so the
 // result does not depend on the order or thread count.
 //
@@ -65,6 +67,7 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   bool one_material = true;
   for (size_t i = 1; i < n; ++i)
     one_material = one_material && mat[i] == mat[0];
+  const bool with_forces = !one_material && in.settings.relaxation.pressure_masses;
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
@@ -105,15 +108,22 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
       const float mass_i = mass[mi], xi = x[i], yi = y[i];
+      const float p_i = pressure[i], p_near_i = pressure_near[i];
       const float f_i = force[i], f_near_i = force_near[i];
       float dx_sum = 0, dy_sum = 0;
       int coincident_pairs = 0;
       // D_ij for one pair, given its direction (ux, uy) and 1 - q.
       auto share = [&](uint32_t j, float a) {
         const size_t mj = mat[j];
-        // Alg. 2 line 18, both particles' pressures: the pair's impulse J_ij
-        float d = 0.5f * dt2 * ((f_i + force[j]) * a + (f_near_i + force_near[j]) * a * a);
         const float attract = attraction[mi * nm + mj];
+        if (!with_forces) {
+          // Alg. 2 line 18, both particles' pressures: D_ij
+          float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
+          d = d < 0 ? d * attract : d;
+          return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, split by mass
+        }
+        // Alg. 2 line 18 with pressure masses: the pair's impulse J_ij
+        float d = 0.5f * dt2 * ((f_i + force[j]) * a + (f_near_i + force_near[j]) * a * a);
         d = d < 0 ? d * attract : d;
         return d / mass_i;  // lines 19-20: over the particle's own mass
       };
@@ -144,8 +154,8 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       }
       // Scalar in both passes: shared, not compared.
       add_boundary_displacement(in, boundary, i, x, y,
-                                {pressure, pressure_near, one_material ? nullptr : force,
-                                 one_material ? nullptr : force_near},
+                                {pressure, pressure_near, with_forces ? force : nullptr,
+                                 with_forces ? force_near : nullptr},
                                 dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;

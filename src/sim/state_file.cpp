@@ -231,6 +231,7 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   ar.scalar(set.relaxation.tolerance);
   serialize_flag(ar, set.relaxation.chebyshev);
   ar.scalar(set.relaxation.projection_cell);
+  serialize_flag(ar, set.relaxation.pressure_masses);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);
