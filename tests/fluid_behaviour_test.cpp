@@ -140,7 +140,7 @@ TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
 }
 
 // Archimedes at the particle scale: a blob of oil (900 kg/m^3) released at the
-// bottom of a pool of mercury (13,546) is pushed up by the mercury's pressure
+// bottom of a pool of mercury (13,600) is pushed up by the mercury's pressure
 // with some 15 times its weight, so within 2 s it must have left the pool's
 // lower half. With the pair terms split in inverse proportion to mass a light
 // particle among heavy ones felt a push of at most twice its weight whatever
