@@ -17,6 +17,7 @@ set(OOZE_SLOW_TESTS
   Sources.RenumberedRunsStayDeterministic
   FluidBehaviour.TenSecondDamBreakStaysHealthy
   FluidBehaviour.ThreeLayersSettleInOrderOfDensity
+  FluidBehaviour.TwoFluidsTurnOver
   Bodies.ATiltedPlankSettlesFlat
   Bodies.FloatingBoxesRestAtTheirArchimedesDepths
   Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface
