@@ -314,19 +314,12 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
             uy[k] = u.y;
           }
         }
-        // lines 19-20: half each for one material (the paper's D/2); with
-        // pressure masses the impulse over each particle's own mass
-        vfloat share_i = d, share_j = d;
-        if constexpr (kForces) {
-          share_i = d * inv_mass_i;
-          share_j = d / simd::load(pmass + j);
-        } else if constexpr (!kOneMaterial) {
-          mass_shares<false>(d, mass_i, pmass, j, &share_i, &share_j);
-        }
-        to_i[0] = -share_i * ux;
-        to_i[1] = -share_i * uy;
-        to_j[0] = share_j * ux;
-        to_j[1] = share_j * uy;
+        // lines 19-20: half each for one material (the paper's D/2), split by
+        // mass, or with pressure masses the impulse over each particle's own mass
+        if constexpr (kForces)
+          opposite_terms(d * inv_mass_i, d / simd::load(pmass + j), ux, uy, to_i, to_j);
+        else
+          opposite_pair_terms<kOneMaterial>(d, ux, uy, mass_i, pmass, j, to_i, to_j);
       };
     });
   });

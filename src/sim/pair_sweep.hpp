@@ -92,20 +92,27 @@ inline void mass_shares(simd::vfloat t, simd::vfloat mass_i, const float* pmass,
   }
 }
 
+// A pair's shares along the unit vector u from i to j, in opposite directions:
+// -share_i u to i and +share_j u to j.
+inline void opposite_terms(simd::vfloat share_i, simd::vfloat share_j, simd::vfloat ux,
+                           simd::vfloat uy, simd::vfloat* to_i, simd::vfloat* to_j) {
+  to_i[0] = -share_i * ux;
+  to_i[1] = -share_i * uy;
+  to_j[0] = share_j * ux;
+  to_j[1] = share_j * uy;
+}
+
 // A pair term t acting along the unit vector u from i to j, equal and opposite
-// (Newton's third law): -share_i u to i and +share_j u to j, the shares by
-// mass_shares; with one material t is already the half each particle gets
-// (the 1/2 folded into the kernel's constant).
+// (Newton's third law), the shares by mass_shares; with one material t is
+// already the half each particle gets (the 1/2 folded into the kernel's
+// constant).
 template <bool kOneMaterial>
 inline void opposite_pair_terms(simd::vfloat t, simd::vfloat ux, simd::vfloat uy,
                                 simd::vfloat mass_i, const float* pmass, uint32_t j,
                                 simd::vfloat* to_i, simd::vfloat* to_j) {
   simd::vfloat share_i = t, share_j = t;
   if constexpr (!kOneMaterial) mass_shares<false>(t, mass_i, pmass, j, &share_i, &share_j);
-  to_i[0] = -share_i * ux;
-  to_i[1] = -share_i * uy;
-  to_j[0] = share_j * ux;
-  to_j[1] = share_j * uy;
+  opposite_terms(share_i, share_j, ux, uy, to_i, to_j);
 }
 
 template <int K>

@@ -464,8 +464,8 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
 void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
                           const float* x, const float* y, float* rho, float* rho_near);
 // A relaxation pass's pressures as its pair terms read them: P and P_near, and
-// where materials mix the same times each particle's pressure mass
-// (relaxation_pressure_mass; null with one material).
+// with pressure masses where materials mix the same times each particle's
+// pressure mass (relaxation_pressure_mass; otherwise null).
 struct PassPressureArrays {
   const float* pressure;
   const float* pressure_near;
