@@ -106,7 +106,8 @@ endif()
 # and templates it instantiates, built for its CPU, can then never be picked by
 # the linker for code that runs on a lesser one.
 set(OOZE_PAIR_KERNEL_SOURCES src/sim/collisions.cpp src/sim/density_relaxation.cpp
-    src/sim/springs.cpp src/sim/viscosity.cpp src/sim/pair_kernel_table.cpp)
+    src/sim/springs.cpp src/sim/viscosity.cpp src/sim/wall_images.cpp
+    src/sim/pair_kernel_table.cpp)
 set(OOZE_DISPATCH_COPIES OFF)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT OOZE_MARCH_NATIVE)
   set(OOZE_DISPATCH_COPIES ${OOZE_DISPATCH})

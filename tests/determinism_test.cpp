@@ -77,8 +77,9 @@ TEST(Determinism, DamBreakGivesTheGoldenHash) {
 }
 
 // The copies of the pair kernels built for each instruction set
-// (src/sim/pair_kernels.hpp) give the same bits: the golden dam break, and
-// fluids with springs, each against the x86-64 copy's result.
+// (src/sim/pair_kernels.hpp) give the same bits: the golden dam break, fluids
+// with springs, and oil beside water with mirror walls (the walls' images and
+// the pressure masses), each against the x86-64 copy's result.
 TEST(Determinism, EveryInstructionSetGivesTheGoldenHash) {
   const std::string chosen = instruction_set();
   const std::vector<std::string> sets = runnable_instruction_sets();
@@ -86,6 +87,7 @@ TEST(Determinism, EveryInstructionSetGivesTheGoldenHash) {
   ASSERT_EQ(chosen, sets.back()) << "the fastest copy this CPU runs is the default";
   ASSERT_TRUE(use_instruction_set(sets.front()));
   const uint64_t jelly = hash_after_steps(2, "jelly", 12), slime = hash_after_steps(2, "slime", 12);
+  const uint64_t oil = hash_after_steps(2, "oil", 12, true);
   for (const std::string& set : sets) {
     SCOPED_TRACE(set);
     ASSERT_TRUE(use_instruction_set(set));
@@ -95,6 +97,7 @@ TEST(Determinism, EveryInstructionSetGivesTheGoldenHash) {
     EXPECT_EQ(w.state_hash(), 0x2d040bd3a523149cull) << std::hex << w.state_hash();
     EXPECT_EQ(hash_after_steps(2, "jelly", 12), jelly);
     EXPECT_EQ(hash_after_steps(2, "slime", 12), slime);
+    EXPECT_EQ(hash_after_steps(2, "oil", 12, true), oil);
   }
   EXPECT_FALSE(use_instruction_set("no-such-set"));
   EXPECT_TRUE(use_instruction_set(chosen));

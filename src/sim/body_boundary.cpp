@@ -123,41 +123,52 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
   }
 }
 
+// What a particle's density counts from a body near it: the body's side of
+// its neighbourhood as the lattice continued into the body (the table above).
+void add_body_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary,
+                               size_t i, float* rho, float* rho_near) {
+  if (boundary.empty() || boundary.body[i] < 0) return;
+  const BoundaryTable& t = in.derived.boundary_table;
+  *rho += BoundaryTable::lookup(t.density, t.step, boundary.distance[i]);
+  *rho_near += BoundaryTable::lookup(t.near_density, t.step, boundary.distance[i]);
+}
+
 // What a particle's density counts besides other particles: the body's side
-// of its neighbourhood as the lattice continued into the body (the table
-// above), and the walls' mirror images when mirror_walls is on (section 7).
+// of its neighbourhood, and the walls' mirror images when mirror_walls is on
+// (section 7).
 void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
                           const float* x, const float* y, float* rho, float* rho_near) {
-  if (!boundary.empty() && boundary.body[i] >= 0) {
-    const BoundaryTable& t = in.derived.boundary_table;
-    *rho += BoundaryTable::lookup(t.density, t.step, boundary.distance[i]);
-    *rho_near += BoundaryTable::lookup(t.near_density, t.step, boundary.distance[i]);
-  }
+  add_body_boundary_density(in, boundary, i, rho, rho_near);
   if (in.settings.mirror_walls && near_a_wall(in.settings, x[i], y[i]))
     add_wall_images(in, i, x, y, rho, rho_near);
 }
 
-// What a particle is pushed by besides other particles: the body boundary's
-// table (MODEL.md section 13), kept per particle for the body's reaction, and
-// the walls' mirror images when mirror_walls is on (section 7). A net pull
-// from the body is scaled by the material's attraction factor, as a pair's.
+// What a particle is pushed by from a body near it: the body boundary's
+// table (MODEL.md section 13), kept per particle for the body's reaction. A
+// net pull from the body is scaled by the material's attraction factor, as a
+// pair's.
+void add_body_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
+                                    const PassPressureArrays& pressures, float dt2, float* dx,
+                                    float* dy) {
+  if (boundary.empty() || boundary.body[i] < 0) return;
+  const BoundaryTable& t = in.derived.boundary_table;
+  const float dist = boundary.distance[i];
+  const size_t mi = in.p.material[i];
+  float d = dt2 * (pressures.pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
+                   pressures.pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
+  d = d < 0 ? d * in.derived.pair_attraction[mi * in.nmat() + mi] : d;
+  boundary.push_x[i] = d * boundary.nx[i];
+  boundary.push_y[i] = d * boundary.ny[i];
+  *dx += boundary.push_x[i];
+  *dy += boundary.push_y[i];
+}
+
+// What a particle is pushed by besides other particles: the body boundary,
+// and then the walls' mirror images when mirror_walls is on (section 7).
 void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
                                const float* x, const float* y, const PassPressureArrays& pressures,
                                float dt2, float* dx, float* dy) {
-  const float* pressure = pressures.pressure;
-  const float* pressure_near = pressures.pressure_near;
-  if (!boundary.empty() && boundary.body[i] >= 0) {
-    const BoundaryTable& t = in.derived.boundary_table;
-    const float dist = boundary.distance[i];
-    const size_t mi = in.p.material[i];
-    float d = dt2 * (pressure[i] * BoundaryTable::lookup(t.push, t.step, dist) +
-                     pressure_near[i] * BoundaryTable::lookup(t.near_push, t.step, dist));
-    d = d < 0 ? d * in.derived.pair_attraction[mi * in.nmat() + mi] : d;
-    boundary.push_x[i] = d * boundary.nx[i];
-    boundary.push_y[i] = d * boundary.ny[i];
-    *dx += boundary.push_x[i];
-    *dy += boundary.push_y[i];
-  }
+  add_body_boundary_displacement(in, boundary, i, pressures, dt2, dx, dy);
   if (in.settings.mirror_walls && near_a_wall(in.settings, x[i], y[i])) {
     const Vec2 wall = wall_image_push(in, i, x, y, pressures, dt2);
     *dx += wall.x;

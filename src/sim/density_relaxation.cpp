@@ -245,8 +245,11 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           pressure_mass = relaxation_pressure_mass(
               mass[mat[i]], rho_i, mass_sums[0][i] + below[2][i], gx * gx + gy * gy);
         }
-        if (near_bodies || mirror_walls)
-          add_boundary_density(in, boundary, i, x, y, &rho_i, &rho_near_i);
+        // What the neighbourhood counts besides particles (body_boundary.cpp,
+        // wall_images.cpp): the body's side of it, then the walls' images.
+        if (near_bodies) add_body_boundary_density(in, boundary, i, &rho_i, &rho_near_i);
+        if (mirror_walls && near_a_wall(in.settings, x[i], y[i]))
+          add_wall_images_eight_lanes(in, i, x, y, &rho_i, &rho_near_i);
         pass_pressures(i, in.derived.mc[mat[i]], rho_i, rho_near_i, &pressure[i],
                        &pressure_near[i]);
         if constexpr (kForces) {
@@ -330,7 +333,13 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
-      add_boundary_displacement(in, boundary, i, x, y, pressure_arrays, dt2, &dx_sum, &dy_sum);
+      if (near_bodies)
+        add_body_boundary_displacement(in, boundary, i, pressure_arrays, dt2, &dx_sum, &dy_sum);
+      if (mirror_walls && near_a_wall(in.settings, x[i], y[i])) {
+        const Vec2 wall = wall_image_push_eight_lanes(in, i, x, y, pressure_arrays, dt2);
+        dx_sum += wall.x;
+        dy_sum += wall.y;
+      }
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

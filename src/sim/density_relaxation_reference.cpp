@@ -152,7 +152,8 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
           }
         });
       }
-      // Scalar in both passes: shared, not compared.
+      // The body boundary is shared with the passes, not compared; the wall
+      // images are the scalar loops, against the passes' eight-lane ones.
       add_boundary_displacement(in, boundary, i, x, y,
                                 {pressure, pressure_near, with_forces ? force : nullptr,
                                  with_forces ? force_near : nullptr},

@@ -14,49 +14,25 @@
 // Only where there is fluid is there an image, so a free surface meeting a
 // wall stays free. The walls are fixed: the image's share of the push goes
 // nowhere. WorldSettings::mirror_walls turns this on.
+//
+// These scalar loops are the scalar reference's (density_relaxation_reference.cpp);
+// the relaxation's passes sum the same terms eight candidates at a time
+// (wall_images.cpp).
 #include <cmath>
 
+#include "wall_mirrors.hpp"
 #include "world_state.hpp"
 
 namespace ooze::detail {
 
 namespace {
 
-// Whether a coordinate lies within h of either wall of its axis.
-bool near_either_wall(float coordinate, float extent, float h) {
-  return coordinate < h || extent - coordinate < h;
-}
-
-// The reflections that can bring an image within h of a particle at (x, y):
-// in the walls it is closer than h to, and in both of two such walls.
-struct Mirrors {
-  int count = 0;
-  float sx[3], ox[3], sy[3], oy[3];  // image = (sx x + ox, sy y + oy)
-  Mirrors(const WorldSettings& set, float x, float y) {
-    const float h = set.h;
-    const bool near_x = near_either_wall(x, set.width, h);
-    const bool near_y = near_either_wall(y, set.height, h);
-    // The mirror of the nearer wall: x' = 2 wall - x.
-    const float cx = x < h ? 0.0f : 2 * set.width, cy = y < h ? 0.0f : 2 * set.height;
-    if (near_x) add(-1, cx, 1, 0);
-    if (near_y) add(1, 0, -1, cy);
-    if (near_x && near_y) add(-1, cx, -1, cy);
-  }
-  void add(float a, float b, float c, float d) {
-    sx[count] = a;
-    ox[count] = b;
-    sy[count] = c;
-    oy[count] = d;
-    ++count;
-  }
-};
-
 // Calls fn(j, dx, dy, r2) for each image j' within h of particle i, dx, dy
 // from i to j'.
 template <class Fn>
 void for_each_image(const NeighbourPassInputs& in, size_t i, const float* x, const float* y,
                     Fn&& fn) {
-  const Mirrors m(in.settings, x[i], y[i]);
+  const WallMirrors m(in.settings, x[i], y[i]);
   if (m.count == 0) return;
   const float h2 = in.settings.h * in.settings.h;
   for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {

@@ -459,6 +459,10 @@ bool find_body_boundaries(const NeighbourPassInputs& in, const BodyEngine* engin
 void apply_boundary_reactions(const Particles& p, const DerivedConstants& derived,
                               const BodyBoundary& boundary, const std::vector<BodyState>& bodies,
                               BodyEngine& engine, float dt);
+// Adds to (rho, rho_near) the kernel sums of the body boundary for particle i
+// (body_boundary.cpp).
+void add_body_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary,
+                               size_t i, float* rho, float* rho_near);
 // Adds to (rho, rho_near) the kernel sums of the body boundary and the wall
 // images for particle i (body_boundary.cpp).
 void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
@@ -472,6 +476,11 @@ struct PassPressureArrays {
   const float* force = nullptr;
   const float* force_near = nullptr;
 };
+// Adds to (dx, dy) the push of the body boundary on particle i, with the
+// pass's pressures, and keeps it in boundary.push_x/y[i] (body_boundary.cpp).
+void add_body_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
+                                    const PassPressureArrays& pressures, float dt2, float* dx,
+                                    float* dy);
 // Adds to (dx, dy) the push of the body boundary and then of the wall images
 // on particle i, with the pass's pressures; fills boundary.push_x/y[i] near a
 // body (body_boundary.cpp).
