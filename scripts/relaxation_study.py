@@ -8,6 +8,8 @@
 #   scripts/relaxation_study.py realtime OUT.png A.json [B.json ...]
 #                                                      real-time factor against particles,
 #                                                      from `ooze bench --workload realtime --json`
+#   scripts/relaxation_study.py surge OUT.png          the collapsing column's front against
+#                                                      Martin & Moyce (1952), to T = 7.5
 #
 # OOZE (default build/ooze) names the binary.
 import csv
@@ -123,13 +125,84 @@ def study_realtime(out, inputs):
     fig.savefig(out, dpi=110)
 
 
+# The column of tests/dam_break_validation_test.cpp (width a = 0.5 m, n^2 = 2, 50
+# particles across) in a tank 12 a long, so that the front stays clear of the
+# far wall up to the last T at which the larger column of Martin & Moyce was
+# within it.
+SURGE_WIDTH, SURGE_SPACING = 0.5, 0.01
+SURGE_SCENE = {
+    "name": "martin_moyce_column",
+    "description": "Martin & Moyce's n^2 = 2 column",
+    "domain": {"width": 12 * SURGE_WIDTH, "height": 3 * SURGE_WIDTH},
+    "spacing": SURGE_SPACING,
+    "blocks": [{"shape": "rectangle", "material": "water", "min": [0, 0],
+                "max": [SURGE_WIDTH, 2 * SURGE_WIDTH]}],
+}
+
+
+def surge_front(path):
+    """Z: the x below which 99.5% of the particles within h of the floor lie, over a."""
+    h = 3 * SURGE_SPACING
+    with open(path) as f:
+        xs = sorted(float(r["x"]) for r in csv.DictReader(f) if float(r["y"]) < h)
+    return xs[int(0.995 * (len(xs) - 1))] / SURGE_WIDTH
+
+
+def martin_moyce():
+    series = {}
+    with open("tests/data/martin_moyce_1952.csv") as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        for r in rows:
+            series.setdefault(r["series"], []).append((float(r["T"]), float(r["Z"])))
+    return series
+
+
+def study_surge(out):
+    every, seconds = 0.05, 1.2
+    time_scale = math.sqrt(2.0) * math.sqrt(9.81 / SURGE_WIDTH)  # T / t
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    data = martin_moyce()
+    for name, marker in (("mm_n2_2_a2.25in", "ks"), ("mm_n2_2_a1.125in", "k^")):
+        ax.plot(*zip(*data[name]), marker, mfc="none", label="Martin & Moyce, " + name[9:])
+    variants = (
+        ("defaults", []),
+        ("water's wall friction 0", ["materials.water.friction=0"]),
+        ("mirror walls", ["domain.mirror_walls=true"]),
+        ("projection, mirror walls", ["relaxation.projection_cell=2", "domain.mirror_walls=true"]),
+    )
+    with tempfile.TemporaryDirectory() as d:
+        scene = os.path.join(d, "column.json")
+        with open(scene, "w") as f:
+            json.dump(SURGE_SCENE, f)
+        for label, sets in variants:
+            dumps = os.path.join(d, label.replace(" ", "_").replace(",", "").replace("'", ""))
+            os.mkdir(dumps)
+            run(scene, seconds, sets, dump=dumps, dump_every=every)
+            files = sorted(glob.glob(os.path.join(dumps, "particles_*.csv")))
+            T = [k * every * time_scale for k in range(len(files))]
+            Z = [surge_front(p) for p in files]
+            print(label + ": " + ", ".join(f"T {t:.2f} Z {z:.3f}" for t, z in zip(T, Z) if t > 1))
+            ax.plot(T, Z, "-", label=label)
+    ax.set_xlim(0, 8)
+    ax.set_ylim(0, 12)
+    ax.set_xlabel("T = n t sqrt(g / a)")
+    ax.set_ylabel("Z = z / a")
+    ax.set_title("surge front of a collapsing column, n^2 = 2, 50 particles across")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 3 or sys.argv[1] not in ("roundness", "substeps", "realtime"):
-        sys.exit(__doc__ or "usage: relaxation_study.py roundness|substeps|realtime OUT.png ...")
+    studies = ("roundness", "substeps", "realtime", "surge")
+    if len(sys.argv) < 3 or sys.argv[1] not in studies:
+        sys.exit(__doc__ or "usage: relaxation_study.py " + "|".join(studies) + " OUT.png ...")
     what, out = sys.argv[1], sys.argv[2]
     if what == "roundness":
         study_roundness(out)
     elif what == "substeps":
         study_substeps(out)
+    elif what == "surge":
+        study_surge(out)
     else:
         study_realtime(out, sys.argv[3:])
