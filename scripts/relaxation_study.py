@@ -38,6 +38,23 @@ def run(scene, seconds, sets, **outputs):
     return subprocess.run(args, capture_output=True, text=True).returncode
 
 
+def dumped_frames(directory, scene, seconds, sets, every):
+    """Runs the scene with particle dumps every `every` s into directory; the
+    dump files in time order."""
+    run(scene, seconds, sets, dump=directory, dump_every=every)
+    return sorted(glob.glob(os.path.join(directory, "particles_*.csv")))
+
+
+def finish(fig, ax, out, xlabel, ylabel, title, legend_size=None):
+    """Labels the axes, adds the legend and writes the figure to out."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(fontsize=legend_size)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def roundness(path):
     """Smallest over largest outline radius, over 36 sectors about the centre."""
     xs, ys = [], []
@@ -59,20 +76,15 @@ def study_roundness(out):
     for spacing in (0.02, 0.01, 0.005):
         for label, sets in (("paper's pass", ["relaxation.normalised=false"]), ("normalised", [])):
             with tempfile.TemporaryDirectory() as d:
-                run("zero_g_drop", 10, [f"spacing={spacing}"] + sets, dump=d, dump_every=every)
-                files = sorted(glob.glob(os.path.join(d, "particles_*.csv")))
+                files = dumped_frames(d, "zero_g_drop", 10, [f"spacing={spacing}"] + sets, every)
                 values = [roundness(f) for f in files]
             times = [k * every for k in range(len(values))]
             print(f"spacing {spacing} {label}: roundness at 10 s {values[-1]:.3f}")
             ax.plot(times, values, ("-" if label == "normalised" else "--"),
                     label=f"{spacing} m, {label}")
     ax.axhline(0.95, color="grey", lw=0.8)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("roundness (min / max outline radius)")
-    ax.set_title("zero_g_drop: a 0.5 m square of water in zero gravity")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    finish(fig, ax, out, "time (s)", "roundness (min / max outline radius)",
+           "zero_g_drop: a 0.5 m square of water in zero gravity", legend_size=7)
 
 
 def study_substeps(out):
@@ -98,12 +110,8 @@ def study_substeps(out):
                 counts.append(n)
                 errors.append(mean)
         ax.plot(counts, errors, "o-", label=label)
-    ax.set_xlabel("substeps per 1/60 s step (fixed)")
-    ax.set_ylabel("mean density error, 0.2 to 2 s")
-    ax.set_title("dam_break at spacing 0.01 (12,000 particles); missing points blew up")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    finish(fig, ax, out, "substeps per 1/60 s step (fixed)", "mean density error, 0.2 to 2 s",
+           "dam_break at spacing 0.01 (12,000 particles); missing points blew up")
 
 
 def study_realtime(out, inputs):
@@ -117,12 +125,8 @@ def study_realtime(out, inputs):
         ax.loglog([r["particles"] for r in runs], [r["realtime_factor"] for r in runs], "o-",
                   label=label)
     ax.axhline(1.0, color="grey", lw=0.8)
-    ax.set_xlabel("particles")
-    ax.set_ylabel("simulated s per wall s")
-    ax.set_title("dam_break tank, 2 threads (ooze bench --workload realtime)")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    finish(fig, ax, out, "particles", "simulated s per wall s",
+           "dam_break tank, 2 threads (ooze bench --workload realtime)")
 
 
 # The column of tests/dam_break_validation_test.cpp (width a = 0.5 m, n^2 = 2, 50
@@ -177,20 +181,15 @@ def study_surge(out):
         for label, sets in variants:
             dumps = os.path.join(d, label.replace(" ", "_").replace(",", "").replace("'", ""))
             os.mkdir(dumps)
-            run(scene, seconds, sets, dump=dumps, dump_every=every)
-            files = sorted(glob.glob(os.path.join(dumps, "particles_*.csv")))
+            files = dumped_frames(dumps, scene, seconds, sets, every)
             T = [k * every * time_scale for k in range(len(files))]
             Z = [surge_front(p) for p in files]
             print(label + ": " + ", ".join(f"T {t:.2f} Z {z:.3f}" for t, z in zip(T, Z) if t > 1))
             ax.plot(T, Z, "-", label=label)
     ax.set_xlim(0, 8)
     ax.set_ylim(0, 12)
-    ax.set_xlabel("T = n t sqrt(g / a)")
-    ax.set_ylabel("Z = z / a")
-    ax.set_title("surge front of a collapsing column, n^2 = 2, 50 particles across")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    finish(fig, ax, out, "T = n t sqrt(g / a)", "Z = z / a",
+           "surge front of a collapsing column, n^2 = 2, 50 particles across", legend_size=8)
 
 
 if __name__ == "__main__":
