@@ -464,7 +464,9 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
 void add_body_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary,
                                size_t i, float* rho, float* rho_near);
 // Adds to (rho, rho_near) the kernel sums of the body boundary and the wall
-// images for particle i (body_boundary.cpp).
+// images for particle i, the images by the scalar loops: the scalar
+// reference's (body_boundary.cpp; the passes take the images eight at a time,
+// wall_images.cpp).
 void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary, size_t i,
                           const float* x, const float* y, float* rho, float* rho_near);
 // A relaxation pass's pressures as its pair terms read them: P and P_near, and
@@ -483,7 +485,7 @@ void add_body_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary&
                                     float* dy);
 // Adds to (dx, dy) the push of the body boundary and then of the wall images
 // on particle i, with the pass's pressures; fills boundary.push_x/y[i] near a
-// body (body_boundary.cpp).
+// body. The scalar reference's, as add_boundary_density (body_boundary.cpp).
 void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
                                const float* x, const float* y, const PassPressureArrays& pressures,
                                float dt2, float* dx, float* dy);
