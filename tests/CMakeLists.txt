@@ -18,6 +18,7 @@ set(OOZE_SLOW_TESTS
   FluidBehaviour.TenSecondDamBreakStaysHealthy
   FluidBehaviour.ThreeLayersSettleInOrderOfDensity
   FluidBehaviour.TwoFluidsTurnOver
+  FluidBehaviour.AnInterfaceAtRestIsNoLivelierThanTheFluidsBesideIt
   Bodies.ATiltedPlankSettlesFlat
   Bodies.FloatingBoxesRestAtTheirArchimedesDepths
   Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface

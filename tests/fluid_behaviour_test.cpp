@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "ooze/scene.hpp"
 #include "test_support.hpp"
@@ -127,6 +128,43 @@ TEST(FluidBehaviour, TwoFluidsTurnOver) {
   run_seconds(w, 10.0);
   ASSERT_FALSE(w.failed()) << w.failure().reason;
   EXPECT_LT(material_center(w, water).y, material_center(w, oil).y);
+}
+
+// The rms speed over the next second of the particles with a neighbour of
+// another material within h (first) and of the rest (second).
+std::pair<double, double> interface_and_bulk_speeds(World& w) {
+  const float h = w.settings().h;
+  double sum[2] = {0, 0};
+  long count[2] = {0, 0};
+  for (int sample = 0; sample < 10 && !w.failed(); ++sample) {
+    run_seconds(w, 0.1);
+    const float *x = w.x(), *y = w.y(), *vx = w.vx(), *vy = w.vy();
+    const uint16_t* m = w.material_index();
+    for (size_t i = 0; i < w.particle_count(); ++i) {
+      bool by_interface = false;
+      for (size_t j = 0; j < w.particle_count() && !by_interface; ++j)
+        by_interface = m[j] != m[i] && std::hypot(x[j] - x[i], y[j] - y[i]) < h;
+      sum[by_interface ? 0 : 1] += vx[i] * vx[i] + vy[i] * vy[i];
+      ++count[by_interface ? 0 : 1];
+    }
+  }
+  return {std::sqrt(sum[0] / std::max(1L, count[0])), std::sqrt(sum[1] / std::max(1L, count[1]))};
+}
+
+// With the cohesion's shortfall as a fixed pair repulsion an interface at
+// rest has no motion of its own: two fluids of one density (oil made as dense
+// as water, so nothing sorts) at h = 4.4 spacings, after 8 s, move by their
+// interface no faster than elsewhere (measured 0.026 against 0.025 m/s). With
+// the net attraction scaled by cohesion x tension the clip feeds the
+// interface (0.213 against 0.09; MODEL.md section 4).
+TEST(FluidBehaviour, AnInterfaceAtRestIsNoLivelierThanTheFluidsBesideIt) {
+  World w(load_scene("two_fluids", {"spacing=0.02", "h=0.088", "materials.oil.density=1000",
+                                    "relaxation.cohesion_repulsion=true"})
+              .config);
+  run_seconds(w, 8.0);
+  const auto [by_interface, elsewhere] = interface_and_bulk_speeds(w);
+  ASSERT_FALSE(w.failed()) << w.failure().reason;
+  EXPECT_LT(by_interface, 1.5 * elsewhere) << by_interface << " against " << elsewhere << " m/s";
 }
 
 TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {

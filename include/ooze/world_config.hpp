@@ -154,6 +154,15 @@ struct RelaxationPolicy {
   // proportion to mass, the relaxation of sessions 1 to 13. One material runs
   // the paper's pass either way.
   bool pressure_masses = true;
+  // Between materials: a net attraction is scaled by the pair's surface
+  // tension as within one material, and the cohesion's shortfall is a fixed
+  // pair repulsion that takes back (1 - cohesion) of that attraction at rest
+  // (MODEL.md section 4, "Cohesion between materials"). The pair's pull at
+  // rest is the same either way; this way an interface at h = 4.4 spacings is
+  // no livelier than the fluids beside it, but three_layers at the default
+  // ratio is livelier, so it is off by default. false: the net attraction
+  // scaled by cohesion x tension. One material is the same either way.
+  bool cohesion_repulsion = false;
 };
 
 // The narrowest projection cell, in h: narrower cells hold too few particles

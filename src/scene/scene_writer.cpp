@@ -109,7 +109,8 @@ Json relaxation_json(const RelaxationPolicy& p) {
               {"tolerance", number(p.tolerance)},
               {"chebyshev", p.chebyshev},
               {"projection_cell", number(p.projection_cell)},
-              {"pressure_masses", p.pressure_masses}};
+              {"pressure_masses", p.pressure_masses},
+              {"cohesion_repulsion", p.cohesion_repulsion}};
 }
 
 Json obstacle_json(const Obstacle& o) {

@@ -19,9 +19,12 @@
 // Each particle gathers from the state at the start of the pass (Jacobi), so the result does not
 // depend on the order or thread count.
 //
-// A net attraction (D_ij < 0) is scaled by the pair's attraction factor: the
-// material's surface tension, and between different materials their cohesion,
-// so immiscible fluids keep an interface (MODEL.md section 4).
+// A net attraction (D_ij < 0) is scaled by the pair's attraction factor, the
+// materials' surface tension. Between materials whose cohesion is below 1 a
+// fixed pair repulsion takes back the shortfall of the pull at rest, so
+// immiscible fluids keep an interface (MODEL.md section 4, "Cohesion between
+// materials"); with RelaxationPolicy::cohesion_repulsion off the factor is
+// cohesion x tension instead.
 //
 // Iterations and normalisation (RelaxationPolicy, MODEL.md section 9). The
 // relaxation's displacement grows as dt^2 times the pressure, so past a
@@ -272,6 +275,13 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   float* dy_below = displacement_below[1];
   const PairSums<2> displacements{{out.disp_x.data(), out.disp_y.data()}, {dx_below, dy_below}};
   const vfloat dt2v = simd::splat(dt2);
+  // The cohesion's fixed repulsion acts once a substep, not again with each
+  // iteration's pressure increments.
+  const bool with_cohesion_repulsion =
+      in.derived.any_cohesion_shortfall && iteration == 0 && !one_material;
+  RestPairPressures& rest = scratch.rest_pair_pressures;
+  if (with_cohesion_repulsion)
+    rest_pair_pressures(in.derived, policy, dt2, inv_h, with_forces, &rest);
   with_mass_law(law, [&](auto law_constant) {
     constexpr PairMassLaw kLaw = decltype(law_constant)::value;
     constexpr bool kOneMaterial = kLaw == PairMassLaw::kOneMaterial;
@@ -281,11 +291,30 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
     // mass; otherwise the pressures as the paper has them.
     const float* p = kForces ? force : pressure;
     const float* p_near = kForces ? force_near : pressure_near;
+    const float* rest_p = rest.pressure.data();
+    const float* rest_p_near = rest.pressure_near.data();
+    const float* shortfall = in.derived.pair_cohesion_shortfall.data();
     sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
       const vfloat mass_i = simd::splat(mass[mi]), inv_mass_i = simd::splat(1.0f / mass[mi]);
+      // The cohesion's fixed repulsion for the eight pairs (i, j + k), over
+      // the pair term's scale as d (world_state.hpp, cohesion_repulsion).
+      const auto pair_cohesion_repulsion = [=](uint32_t, uint32_t j, vint valid, vfloat a) {
+        vfloat out = zero;
+        for (int k = 0; k < simd::kLanes; ++k) {
+          if (!valid[k]) continue;
+          const size_t mj = mat[j + k];
+          const float w = shortfall[mi * nm + mj];
+          if (w == 0.0f) continue;
+          const float rest_d = (kLaw == PairMassLaw::kMassSplit ? dt2 : 0.5f * dt2) *
+                               ((rest_p[mi] + rest_p[mj]) * a[k] +
+                                (rest_p_near[mi] + rest_p_near[mj]) * a[k] * a[k]);
+          out[k] = cohesion_repulsion(w, rest_d);
+        }
+        return out;
+      };
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
@@ -306,6 +335,9 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
             attract[k] = valid[k] ? attraction[mi * nm + mat[j + k]] : 1.0f;
         }
         d = simd::select(d < zero, d * attract, d);
+        if constexpr (!kOneMaterial) {
+          if (with_cohesion_repulsion) d += pair_cohesion_repulsion(i, j, valid, a);
+        }
         // The unit vector from i to j; particles on top of each other (rare)
         // get a fixed direction for the pair instead.
         vfloat ux = dx * inv_r, uy = dy * inv_r;
@@ -329,7 +361,8 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
   const PassPressureArrays pressure_arrays{pressure, pressure_near, with_forces ? force : nullptr,
-                                           with_forces ? force_near : nullptr};
+                                           with_forces ? force_near : nullptr,
+                                           with_cohesion_repulsion ? &rest : nullptr};
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];

@@ -68,6 +68,18 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   for (size_t i = 1; i < n; ++i)
     one_material = one_material && mat[i] == mat[0];
   const bool with_forces = !one_material && in.settings.relaxation.pressure_masses;
+  // The cohesion's fixed repulsion between materials (world_state.hpp).
+  const bool with_cohesion_repulsion = in.derived.any_cohesion_shortfall && !one_material;
+  RestPairPressures& rest = scratch.rest_pair_pressures;
+  if (with_cohesion_repulsion)
+    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, with_forces, &rest);
+  const auto pair_cohesion_repulsion = [&](size_t mi, size_t mj, float a, float scale) {
+    const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
+    if (!with_cohesion_repulsion || w == 0.0f) return 0.0f;
+    return cohesion_repulsion(w,
+                              scale * ((rest.pressure[mi] + rest.pressure[mj]) * a +
+                                       (rest.pressure_near[mi] + rest.pressure_near[mj]) * a * a));
+  };
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
@@ -119,12 +131,12 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
         if (!with_forces) {
           // Alg. 2 line 18, both particles' pressures: D_ij
           float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
-          d = d < 0 ? d * attract : d;
+          d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(mi, mj, a, dt2);
           return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, split by mass
         }
         // Alg. 2 line 18 with pressure masses: the pair's impulse J_ij
         float d = 0.5f * dt2 * ((f_i + force[j]) * a + (f_near_i + force_near[j]) * a * a);
-        d = d < 0 ? d * attract : d;
+        d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(mi, mj, a, 0.5f * dt2);
         return d / mass_i;  // lines 19-20: over the particle's own mass
       };
       for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {
@@ -154,10 +166,11 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       }
       // The body boundary is shared with the passes, not compared; the wall
       // images are the scalar loops, against the passes' eight-lane ones.
-      add_boundary_displacement(in, boundary, i, x, y,
-                                {pressure, pressure_near, with_forces ? force : nullptr,
-                                 with_forces ? force_near : nullptr},
-                                dt2, &dx_sum, &dy_sum);
+      add_boundary_displacement(
+          in, boundary, i, x, y,
+          {pressure, pressure_near, with_forces ? force : nullptr,
+           with_forces ? force_near : nullptr, with_cohesion_repulsion ? &rest : nullptr},
+          dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }

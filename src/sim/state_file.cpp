@@ -232,6 +232,7 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   serialize_flag(ar, set.relaxation.chebyshev);
   ar.scalar(set.relaxation.projection_cell);
   serialize_flag(ar, set.relaxation.pressure_masses);
+  serialize_flag(ar, set.relaxation.cohesion_repulsion);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);

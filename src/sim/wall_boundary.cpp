@@ -89,6 +89,16 @@ Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, co
     // A net attraction scaled by the pair's attraction factor, as between
     // particles; the particle's own image only pushes (MODEL.md section 7).
     if (d < 0) d = j == i ? 0.0f : d * in.derived.pair_attraction[mi * in.nmat() + mj];
+    const float shortfall = in.derived.pair_cohesion_shortfall[mi * in.nmat() + mj];
+    if (pressures.rest && shortfall != 0.0f) {
+      // The cohesion's fixed repulsion (density_relaxation.cpp)
+      const RestPairPressures& rest = *pressures.rest;
+      const float rest_d = (force ? 0.5f * dt2 : dt2) *
+                           ((rest.pressure[mi] + rest.pressure[mj]) * a +
+                            (rest.pressure_near[mi] + rest.pressure_near[mj]) * a * a) /
+                           (force ? mass_i : 1.0f);
+      d += cohesion_repulsion(shortfall, rest_d);
+    }
     const float share = force ? d : d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20
     push.x -= share * dx / r;
     push.y -= share * dy / r;

@@ -96,6 +96,22 @@ Vec2 wall_image_push_eight_lanes(const NeighbourPassInputs& in, size_t i, const 
         if (on[k]) attract[k] = attraction[mi * nm + mat[j + k]];
     const vint own = simd::lane_index(static_cast<int32_t>(j)) == own_lane;
     d = simd::select(d < zero, simd::select(own, zero, d * attract), d);
+    if (pressures.rest) {
+      // The cohesion's fixed repulsion between unlike materials, as between
+      // particles (density_relaxation.cpp); a particle's own image is alike.
+      const RestPairPressures& rest = *pressures.rest;
+      for (int k = 0; k < simd::kLanes; ++k) {
+        if (!on[k]) continue;
+        const size_t mj = mat[j + k];
+        const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
+        if (w == 0.0f) continue;
+        const float rest_d = scale[k] *
+                             ((rest.pressure[mi] + rest.pressure[mj]) * a[k] +
+                              (rest.pressure_near[mi] + rest.pressure_near[mj]) * a[k] * a[k]) /
+                             (forces ? mass_i[k] : 1.0f);
+        d[k] += cohesion_repulsion(w, rest_d);
+      }
+    }
     vfloat share = d;
     if (!forces && one_material) {
       share = d * simd::splat(0.5f);  // half each, the paper's D / 2 for one material

@@ -120,11 +120,20 @@ void rebuild_derived(WorldState& s) {
     }
   if (s.cohesion.size() != nm * nm) s.cohesion.assign(nm * nm, 1.0f);
   s.pair_attraction.assign(nm * nm, 1.0f);
+  s.pair_cohesion_shortfall.assign(nm * nm, 0.0f);
+  s.any_cohesion_shortfall = false;
+  const bool shortfall_as_repulsion = s.settings.relaxation.cohesion_repulsion;
   for (size_t a = 0; a < nm; ++a)
-    for (size_t b = 0; b < nm; ++b)
-      s.pair_attraction[a * nm + b] =
-          s.cohesion[a * nm + b] *
+    for (size_t b = 0; b < nm; ++b) {
+      const float tension =
           std::min(s.materials[a].surface_tension, s.materials[b].surface_tension);
+      const float cohesion = s.cohesion[a * nm + b];
+      s.pair_attraction[a * nm + b] = shortfall_as_repulsion ? tension : cohesion * tension;
+      if (shortfall_as_repulsion && cohesion != 1.0f) {
+        s.pair_cohesion_shortfall[a * nm + b] = tension * (1.0f - cohesion);
+        s.any_cohesion_shortfall = true;
+      }
+    }
   s.shapes.clear();
   const float r_c = s.collision_radius;
   for (const Obstacle& o : s.obstacles) {

@@ -75,6 +75,22 @@ inline float relaxation_softening(float dt2_kappa) {
   return 1.0f + kJacobiCoupling * std::max(0.0f, dt2_kappa - kPapersPassLimit);
 }
 
+// Each material's pressure and near-pressure at rest on the lattice, as a
+// pass at dt applies them (normalised at the lattice's densities), times the
+// material's mass where the pair's term is an impulse (pressure masses): the
+// cohesion's fixed repulsion is (1 - cohesion) of the pull they give a pair.
+struct RestPairPressures {
+  std::vector<float> pressure, pressure_near;
+};
+// The cohesion's fixed pair repulsion, added to a pair's D_ij (or J_ij): the
+// shortfall of the pair's net pull at rest, rest_d = (dt^2 or dt^2 / 2)
+// ((R_i + R_j)(1 - q) + (R_near_i + R_near_j)(1 - q)^2) where negative. It
+// depends on the distance alone, so it is a pair potential's force and gives
+// the fluids no energy (MODEL.md section 4).
+inline float cohesion_repulsion(float shortfall, float rest_d) {
+  return shortfall * std::max(0.0f, -rest_d);
+}
+
 // The mass a particle's pressures act with where materials mix (MODEL.md
 // section 4, "Fluids of different densities"): the denominator of
 // position-based fluids (Macklin and Mueller 2013, eq. 9) with each gradient
@@ -159,8 +175,14 @@ struct RunContext {
 struct DerivedConstants {
   std::vector<MaterialConstants> mc;
   std::vector<float> pair_sigma, pair_beta;  // materials x materials
-  // Attraction factor of a pair: cohesion(a, b) * min(tension_a, tension_b).
+  // The factor a pair's net attraction is scaled by: min(tension_a,
+  // tension_b), times cohesion(a, b) with RelaxationPolicy::cohesion_repulsion
+  // off. With it on, the cohesion's shortfall min(tension_a, tension_b)
+  // (1 - cohesion(a, b)) of the rest state's pull, which a fixed pair
+  // repulsion takes back (cohesion_repulsion below).
   std::vector<float> pair_attraction;
+  std::vector<float> pair_cohesion_shortfall;
+  bool any_cohesion_shortfall = false;
   std::vector<ObstacleShape> shapes;
   std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
   BoundaryTable boundary_table;
@@ -169,6 +191,25 @@ struct DerivedConstants {
   float collision_radius = 0;
   bool any_springs = false, any_viscosity = false;
 };
+
+// Fills out with each material's rest pair pressures (RestPairPressures above).
+inline void rest_pair_pressures(const DerivedConstants& d, const RelaxationPolicy& policy,
+                                float dt2, float inv_h, bool impulses, RestPairPressures* out) {
+  const size_t nm = d.mc.size();
+  out->pressure.resize(nm);
+  out->pressure_near.resize(nm);
+  for (size_t m = 0; m < nm; ++m) {
+    const MaterialConstants& c = d.mc[m];
+    const float scale =
+        (impulses ? c.mass : 1.0f) /
+        (policy.normalised
+             ? relaxation_softening(
+                   dt2 * pressure_response(c, d.rest_density, d.rest_near_density, inv_h))
+             : 1.0f);
+    out->pressure[m] = scale * c.k * (d.rest_density - c.rho0);      // Alg. 2 line 11 at rest
+    out->pressure_near[m] = scale * c.k_near * d.rest_near_density;  // line 12
+  }
+}
 
 // Arrays lent to a pass for as long as it runs, on the thread that runs the
 // substep, last borrowed first returned (as Box2D's stack allocator): a pass
@@ -241,6 +282,7 @@ struct RelaxationScratch {
   std::vector<float> pressure_force, pressure_force_near;  // times the pressure mass
   std::vector<float> applied_pressure, applied_pressure_near;
   std::vector<float> last_increment, last_increment_near;
+  RestPairPressures rest_pair_pressures;  // for the cohesion's fixed repulsion
 };
 
 // The coarse density projection (density_projection.cpp): the points the
@@ -477,6 +519,9 @@ struct PassPressureArrays {
   const float* pressure_near;
   const float* force = nullptr;
   const float* force_near = nullptr;
+  // The cohesion's fixed repulsion (cohesion_repulsion), for this pass;
+  // null where no pair of materials falls short of full cohesion.
+  const RestPairPressures* rest = nullptr;
 };
 // Adds to (dx, dy) the push of the body boundary on particle i, with the
 // pass's pressures, and keeps it in boundary.push_x/y[i] (body_boundary.cpp).
