@@ -151,16 +151,16 @@ std::pair<double, double> interface_and_bulk_speeds(World& w) {
   return {std::sqrt(sum[0] / std::max(1L, count[0])), std::sqrt(sum[1] / std::max(1L, count[1]))};
 }
 
-// With the cohesion's shortfall as a fixed pair repulsion an interface at
-// rest has no motion of its own: two fluids of one density (oil made as dense
-// as water, so nothing sorts) at h = 4.4 spacings, after 8 s, move by their
-// interface no faster than elsewhere (measured 0.026 against 0.025 m/s). With
-// the net attraction scaled by cohesion x tension the clip feeds the
-// interface (0.213 against 0.09; MODEL.md section 4).
+// With the cohesion's shortfall as a fixed pair repulsion (the default) an
+// interface at rest has no motion of its own: two fluids of one density (oil
+// made as dense as water, so nothing sorts) at h = 4.4 spacings, after 8 s,
+// move by their interface no faster than elsewhere (measured 0.030 against
+// 0.025 m/s). With the net attraction scaled by cohesion x tension
+// (relaxation.cohesion_repulsion=false) the clip feeds the interface (0.213
+// against 0.087; MODEL.md section 4).
 TEST(FluidBehaviour, AnInterfaceAtRestIsNoLivelierThanTheFluidsBesideIt) {
-  World w(load_scene("two_fluids", {"spacing=0.02", "h=0.088", "materials.oil.density=1000",
-                                    "relaxation.cohesion_repulsion=true"})
-              .config);
+  World w(
+      load_scene("two_fluids", {"spacing=0.02", "h=0.088", "materials.oil.density=1000"}).config);
   run_seconds(w, 8.0);
   const auto [by_interface, elsewhere] = interface_and_bulk_speeds(w);
   ASSERT_FALSE(w.failed()) << w.failure().reason;

@@ -471,14 +471,14 @@ TEST(SceneLoad, RelaxationPolicy) {
   EXPECT_FALSE(defaults.chebyshev);
   EXPECT_EQ(defaults.projection_cell, 0.0f);
   EXPECT_TRUE(defaults.pressure_masses);
-  EXPECT_FALSE(defaults.cohesion_repulsion);
+  EXPECT_TRUE(defaults.cohesion_repulsion);
   const RelaxationPolicy p =
       parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2,)"
                        R"( "chebyshev": true, "projection_cell": 2.5, "pressure_masses": false,)"
-                       R"( "cohesion_repulsion": true})"))
+                       R"( "cohesion_repulsion": false})"))
           .config.settings.relaxation;
   EXPECT_FALSE(p.pressure_masses);
-  EXPECT_TRUE(p.cohesion_repulsion);
+  EXPECT_FALSE(p.cohesion_repulsion);
   EXPECT_FLOAT_EQ(p.projection_cell, 2.5f);
   EXPECT_EQ(p.iterations, 3);
   EXPECT_FALSE(p.normalised);

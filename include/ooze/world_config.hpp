@@ -158,11 +158,11 @@ struct RelaxationPolicy {
   // tension as within one material, and the cohesion's shortfall is a fixed
   // pair repulsion that takes back (1 - cohesion) of that attraction at rest
   // (MODEL.md section 4, "Cohesion between materials"). The pair's pull at
-  // rest is the same either way; this way an interface at h = 4.4 spacings is
-  // no livelier than the fluids beside it, but three_layers at the default
-  // ratio is livelier, so it is off by default. false: the net attraction
-  // scaled by cohesion x tension. One material is the same either way.
-  bool cohesion_repulsion = false;
+  // rest is the same either way; this way an interface is no livelier than
+  // the fluids beside it (at h = 4.4 spacings 0.03 m/s against 0.21). false:
+  // the net attraction scaled by cohesion x tension, the law of sessions 1 to
+  // 18. One material is the same either way.
+  bool cohesion_repulsion = true;
 };
 
 // The narrowest projection cell, in h: narrower cells hold too few particles

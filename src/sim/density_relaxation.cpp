@@ -198,6 +198,13 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   scratch.pressure_force_near.resize(with_forces ? n + simd::kLanes : 0);
   float* force = scratch.pressure_force.data();
   float* force_near = scratch.pressure_force_near.data();
+  // The cohesion's fixed repulsion acts once a substep, not again with each
+  // iteration's pressure increments.
+  const bool with_cohesion_repulsion =
+      in.derived.any_cohesion_shortfall && iteration == 0 && !one_material;
+  RestPairPressures& rest = scratch.rest_pair_pressures;
+  if (with_cohesion_repulsion)
+    rest_pair_pressures(in.derived, policy, dt2, inv_h, n + simd::kLanes, &rest);
 
   with_mass_law(law, [&](auto law_constant) {
     constexpr bool kForces = decltype(law_constant)::value == PairMassLaw::kPressureMasses;
@@ -259,6 +266,11 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           force[i] = pressure_mass * pressure[i];
           force_near[i] = pressure_mass * pressure_near[i];
         }
+        if (with_cohesion_repulsion) {
+          const float weight = kForces ? pressure_mass : 1.0f;
+          rest.force[i] = weight * rest.pressure[mat[i]];
+          rest.force_near[i] = weight * rest.pressure_near[mat[i]];
+        }
       }
     });
   });
@@ -277,11 +289,6 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   const vfloat dt2v = simd::splat(dt2);
   // The cohesion's fixed repulsion acts once a substep, not again with each
   // iteration's pressure increments.
-  const bool with_cohesion_repulsion =
-      in.derived.any_cohesion_shortfall && iteration == 0 && !one_material;
-  RestPairPressures& rest = scratch.rest_pair_pressures;
-  if (with_cohesion_repulsion)
-    rest_pair_pressures(in.derived, policy, dt2, inv_h, with_forces, &rest);
   with_mass_law(law, [&](auto law_constant) {
     constexpr PairMassLaw kLaw = decltype(law_constant)::value;
     constexpr bool kOneMaterial = kLaw == PairMassLaw::kOneMaterial;
@@ -291,30 +298,17 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
     // mass; otherwise the pressures as the paper has them.
     const float* p = kForces ? force : pressure;
     const float* p_near = kForces ? force_near : pressure_near;
-    const float* rest_p = rest.pressure.data();
-    const float* rest_p_near = rest.pressure_near.data();
+    // Each particle's rest pressures for the cohesion's repulsion (padded).
+    const float* rest_force = with_cohesion_repulsion ? rest.force.data() : pressure;
+    const float* rest_force_near = with_cohesion_repulsion ? rest.force_near.data() : pressure_near;
     const float* shortfall = in.derived.pair_cohesion_shortfall.data();
     sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
       const vfloat mass_i = simd::splat(mass[mi]), inv_mass_i = simd::splat(1.0f / mass[mi]);
-      // The cohesion's fixed repulsion for the eight pairs (i, j + k), over
-      // the pair term's scale as d (world_state.hpp, cohesion_repulsion).
-      const auto pair_cohesion_repulsion = [=](uint32_t, uint32_t j, vint valid, vfloat a) {
-        vfloat out = zero;
-        for (int k = 0; k < simd::kLanes; ++k) {
-          if (!valid[k]) continue;
-          const size_t mj = mat[j + k];
-          const float w = shortfall[mi * nm + mj];
-          if (w == 0.0f) continue;
-          const float rest_d = (kLaw == PairMassLaw::kMassSplit ? dt2 : 0.5f * dt2) *
-                               ((rest_p[mi] + rest_p[mj]) * a[k] +
-                                (rest_p_near[mi] + rest_p_near[mj]) * a[k] * a[k]);
-          out[k] = cohesion_repulsion(w, rest_d);
-        }
-        return out;
-      };
+      const vfloat rest_i = simd::splat(rest_force[i]),
+                   rest_near_i = simd::splat(rest_force_near[i]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
@@ -329,14 +323,23 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         // impulse J_ij.
         vfloat d = (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
                    ((p_i + simd::load(p + j)) * a + (p_near_i + simd::load(p_near + j)) * a * a);
-        vfloat attract = uniform_attraction;
+        vfloat attract = uniform_attraction, cohesion_shortfall = zero;
         if constexpr (!kOneMaterial) {
-          for (int k = 0; k < simd::kLanes; ++k)
-            attract[k] = valid[k] ? attraction[mi * nm + mat[j + k]] : 1.0f;
+          for (int k = 0; k < simd::kLanes; ++k) {
+            const size_t pair = mi * nm + mat[j + k];
+            attract[k] = valid[k] ? attraction[pair] : 1.0f;
+            cohesion_shortfall[k] = valid[k] ? shortfall[pair] : 0.0f;
+          }
         }
         d = simd::select(d < zero, d * attract, d);
         if constexpr (!kOneMaterial) {
-          if (with_cohesion_repulsion) d += pair_cohesion_repulsion(i, j, valid, a);
+          // The cohesion's fixed repulsion (world_state.hpp, cohesion_repulsion).
+          if (with_cohesion_repulsion) {
+            const vfloat rest_d = (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
+                                  ((rest_i + simd::load(rest_force + j)) * a +
+                                   (rest_near_i + simd::load(rest_force_near + j)) * a * a);
+            d += cohesion_shortfall * simd::max(zero, zero - rest_d);
+          }
         }
         // The unit vector from i to j; particles on top of each other (rare)
         // get a fixed direction for the pair instead.

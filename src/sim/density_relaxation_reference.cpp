@@ -72,13 +72,13 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   const bool with_cohesion_repulsion = in.derived.any_cohesion_shortfall && !one_material;
   RestPairPressures& rest = scratch.rest_pair_pressures;
   if (with_cohesion_repulsion)
-    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, with_forces, &rest);
-  const auto pair_cohesion_repulsion = [&](size_t mi, size_t mj, float a, float scale) {
+    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, with_forces ? n : 0, &rest);
+  const auto pair_cohesion_repulsion = [&](size_t i, size_t j, float a, float scale) {
+    const size_t mi = mat[i], mj = mat[j];
     const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
     if (!with_cohesion_repulsion || w == 0.0f) return 0.0f;
-    return cohesion_repulsion(w,
-                              scale * ((rest.pressure[mi] + rest.pressure[mj]) * a +
-                                       (rest.pressure_near[mi] + rest.pressure_near[mj]) * a * a));
+    return cohesion_repulsion(w, scale * ((rest.force[i] + rest.force[j]) * a +
+                                          (rest.force_near[i] + rest.force_near[j]) * a * a));
   };
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
@@ -111,6 +111,11 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       pressure_near[i] = m.k_near * rho_near * scale;  // Alg. 2 line 12
       force[i] = pressure_mass * pressure[i];
       force_near[i] = pressure_mass * pressure_near[i];
+      if (with_cohesion_repulsion) {
+        const float weight = with_forces ? pressure_mass : 1.0f;
+        rest.force[i] = weight * rest.pressure[mat[i]];
+        rest.force_near[i] = weight * rest.pressure_near[mat[i]];
+      }
     }
   });
 
@@ -131,12 +136,12 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
         if (!with_forces) {
           // Alg. 2 line 18, both particles' pressures: D_ij
           float d = dt2 * ((p_i + pressure[j]) * a + (p_near_i + pressure_near[j]) * a * a);
-          d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(mi, mj, a, dt2);
+          d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(i, j, a, dt2);
           return d * mass[mj] / (mass_i + mass[mj]);  // lines 19-20, split by mass
         }
         // Alg. 2 line 18 with pressure masses: the pair's impulse J_ij
         float d = 0.5f * dt2 * ((f_i + force[j]) * a + (f_near_i + force_near[j]) * a * a);
-        d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(mi, mj, a, 0.5f * dt2);
+        d = (d < 0 ? d * attract : d) + pair_cohesion_repulsion(i, j, a, 0.5f * dt2);
         return d / mass_i;  // lines 19-20: over the particle's own mass
       };
       for_each_candidate_range(in.grid, i, [&](uint32_t b, uint32_t e) {

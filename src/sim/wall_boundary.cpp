@@ -94,8 +94,8 @@ Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, co
       // The cohesion's fixed repulsion (density_relaxation.cpp)
       const RestPairPressures& rest = *pressures.rest;
       const float rest_d = (force ? 0.5f * dt2 : dt2) *
-                           ((rest.pressure[mi] + rest.pressure[mj]) * a +
-                            (rest.pressure_near[mi] + rest.pressure_near[mj]) * a * a) /
+                           ((rest.force[i] + rest.force[j]) * a +
+                            (rest.force_near[i] + rest.force_near[j]) * a * a) /
                            (force ? mass_i : 1.0f);
       d += cohesion_repulsion(shortfall, rest_d);
     }

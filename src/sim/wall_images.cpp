@@ -106,8 +106,8 @@ Vec2 wall_image_push_eight_lanes(const NeighbourPassInputs& in, size_t i, const 
         const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
         if (w == 0.0f) continue;
         const float rest_d = scale[k] *
-                             ((rest.pressure[mi] + rest.pressure[mj]) * a[k] +
-                              (rest.pressure_near[mi] + rest.pressure_near[mj]) * a[k] * a[k]) /
+                             ((rest.force[i] + rest.force[j + k]) * a[k] +
+                              (rest.force_near[i] + rest.force_near[j + k]) * a[k] * a[k]) /
                              (forces ? mass_i[k] : 1.0f);
         d[k] += cohesion_repulsion(w, rest_d);
       }

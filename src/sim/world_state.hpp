@@ -76,11 +76,14 @@ inline float relaxation_softening(float dt2_kappa) {
 }
 
 // Each material's pressure and near-pressure at rest on the lattice, as a
-// pass at dt applies them (normalised at the lattice's densities), times the
-// material's mass where the pair's term is an impulse (pressure masses): the
-// cohesion's fixed repulsion is (1 - cohesion) of the pull they give a pair.
+// pass at dt applies them (normalised at the lattice's densities), and each
+// particle's R_i and R_near_i: its material's, times its pressure mass where
+// the pair's term is an impulse (pressure masses). The cohesion's fixed
+// repulsion is (1 - cohesion) of the pull they give a pair, the pull the
+// pair's term would give at rest.
 struct RestPairPressures {
-  std::vector<float> pressure, pressure_near;
+  std::vector<float> pressure, pressure_near;  // per material
+  std::vector<float> force, force_near;        // per particle, padded with zeros
 };
 // The cohesion's fixed pair repulsion, added to a pair's D_ij (or J_ij): the
 // shortfall of the pair's net pull at rest, rest_d = (dt^2 or dt^2 / 2)
@@ -193,19 +196,22 @@ struct DerivedConstants {
 };
 
 // Fills out with each material's rest pair pressures (RestPairPressures above).
+// force and force_near are sized for n particles, zeros, for the density
+// pass to fill.
 inline void rest_pair_pressures(const DerivedConstants& d, const RelaxationPolicy& policy,
-                                float dt2, float inv_h, bool impulses, RestPairPressures* out) {
+                                float dt2, float inv_h, size_t n, RestPairPressures* out) {
   const size_t nm = d.mc.size();
   out->pressure.resize(nm);
   out->pressure_near.resize(nm);
+  out->force.assign(n, 0.0f);
+  out->force_near.assign(n, 0.0f);
   for (size_t m = 0; m < nm; ++m) {
     const MaterialConstants& c = d.mc[m];
     const float scale =
-        (impulses ? c.mass : 1.0f) /
-        (policy.normalised
-             ? relaxation_softening(
-                   dt2 * pressure_response(c, d.rest_density, d.rest_near_density, inv_h))
-             : 1.0f);
+        1.0f / (policy.normalised
+                    ? relaxation_softening(
+                          dt2 * pressure_response(c, d.rest_density, d.rest_near_density, inv_h))
+                    : 1.0f);
     out->pressure[m] = scale * c.k * (d.rest_density - c.rho0);      // Alg. 2 line 11 at rest
     out->pressure_near[m] = scale * c.k_near * d.rest_near_density;  // line 12
   }
