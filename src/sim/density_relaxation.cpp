@@ -326,9 +326,10 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         vfloat attract = uniform_attraction, cohesion_shortfall = zero;
         if constexpr (!kOneMaterial) {
           for (int k = 0; k < simd::kLanes; ++k) {
+            if (!valid[k]) continue;  // past the range: mat has no entry there
             const size_t pair = mi * nm + mat[j + k];
-            attract[k] = valid[k] ? attraction[pair] : 1.0f;
-            cohesion_shortfall[k] = valid[k] ? shortfall[pair] : 0.0f;
+            attract[k] = attraction[pair];
+            cohesion_shortfall[k] = shortfall[pair];
           }
         }
         d = simd::select(d < zero, d * attract, d);
