@@ -204,7 +204,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
       in.derived.any_cohesion_shortfall && iteration == 0 && !one_material;
   RestPairPressures& rest = scratch.rest_pair_pressures;
   if (with_cohesion_repulsion)
-    rest_pair_pressures(in.derived, policy, dt2, inv_h, n + simd::kLanes, &rest);
+    rest_pair_pressures(in.derived, policy, dt2, inv_h, n, simd::kLanes, &rest);
 
   with_mass_law(law, [&](auto law_constant) {
     constexpr bool kForces = decltype(law_constant)::value == PairMassLaw::kPressureMasses;
@@ -287,8 +287,6 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   float* dy_below = displacement_below[1];
   const PairSums<2> displacements{{out.disp_x.data(), out.disp_y.data()}, {dx_below, dy_below}};
   const vfloat dt2v = simd::splat(dt2);
-  // The cohesion's fixed repulsion acts once a substep, not again with each
-  // iteration's pressure increments.
   with_mass_law(law, [&](auto law_constant) {
     constexpr PairMassLaw kLaw = decltype(law_constant)::value;
     constexpr bool kOneMaterial = kLaw == PairMassLaw::kOneMaterial;

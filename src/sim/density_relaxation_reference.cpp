@@ -72,13 +72,12 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   const bool with_cohesion_repulsion = in.derived.any_cohesion_shortfall && !one_material;
   RestPairPressures& rest = scratch.rest_pair_pressures;
   if (with_cohesion_repulsion)
-    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, with_forces ? n : 0, &rest);
+    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, n, 0, &rest);
   const auto pair_cohesion_repulsion = [&](size_t i, size_t j, float a, float scale) {
     const size_t mi = mat[i], mj = mat[j];
     const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
     if (!with_cohesion_repulsion || w == 0.0f) return 0.0f;
-    return cohesion_repulsion(w, scale * ((rest.force[i] + rest.force[j]) * a +
-                                          (rest.force_near[i] + rest.force_near[j]) * a * a));
+    return cohesion_repulsion(w, scale * rest.pair_term(i, j, a));
   };
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {

@@ -93,10 +93,8 @@ Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, co
     if (pressures.rest && shortfall != 0.0f) {
       // The cohesion's fixed repulsion (density_relaxation.cpp)
       const RestPairPressures& rest = *pressures.rest;
-      const float rest_d = (force ? 0.5f * dt2 : dt2) *
-                           ((rest.force[i] + rest.force[j]) * a +
-                            (rest.force_near[i] + rest.force_near[j]) * a * a) /
-                           (force ? mass_i : 1.0f);
+      const float rest_d =
+          (force ? 0.5f * dt2 : dt2) * rest.pair_term(i, j, a) / (force ? mass_i : 1.0f);
       d += cohesion_repulsion(shortfall, rest_d);
     }
     const float share = force ? d : d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20

@@ -105,10 +105,8 @@ Vec2 wall_image_push_eight_lanes(const NeighbourPassInputs& in, size_t i, const 
         const size_t mj = mat[j + k];
         const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
         if (w == 0.0f) continue;
-        const float rest_d = scale[k] *
-                             ((rest.force[i] + rest.force[j + k]) * a[k] +
-                              (rest.force_near[i] + rest.force_near[j + k]) * a[k] * a[k]) /
-                             (forces ? mass_i[k] : 1.0f);
+        const float rest_d =
+            scale[k] * rest.pair_term(i, j + k, a[k]) / (forces ? mass_i[k] : 1.0f);
         d[k] += cohesion_repulsion(w, rest_d);
       }
     }

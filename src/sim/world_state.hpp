@@ -84,6 +84,10 @@ inline float relaxation_softening(float dt2_kappa) {
 struct RestPairPressures {
   std::vector<float> pressure, pressure_near;  // per material
   std::vector<float> force, force_near;        // per particle, padded with zeros
+  // (R_i + R_j)(1 - q) + (R_near_i + R_near_j)(1 - q)^2 of the pair (i, j), a = 1 - q.
+  float pair_term(size_t i, size_t j, float a) const {
+    return (force[i] + force[j]) * a + (force_near[i] + force_near[j]) * a * a;
+  }
 };
 // The cohesion's fixed pair repulsion, added to a pair's D_ij (or J_ij): the
 // shortfall of the pair's net pull at rest, rest_d = (dt^2 or dt^2 / 2)
@@ -196,15 +200,18 @@ struct DerivedConstants {
 };
 
 // Fills out with each material's rest pair pressures (RestPairPressures above).
-// force and force_near are sized for n particles, zeros, for the density
-// pass to fill.
+// force and force_near are sized for n particles and padding zeros past them;
+// the density pass fills the first n.
 inline void rest_pair_pressures(const DerivedConstants& d, const RelaxationPolicy& policy,
-                                float dt2, float inv_h, size_t n, RestPairPressures* out) {
+                                float dt2, float inv_h, size_t n, size_t padding,
+                                RestPairPressures* out) {
   const size_t nm = d.mc.size();
   out->pressure.resize(nm);
   out->pressure_near.resize(nm);
-  out->force.assign(n, 0.0f);
-  out->force_near.assign(n, 0.0f);
+  for (std::vector<float>* per_particle : {&out->force, &out->force_near}) {
+    per_particle->resize(n + padding);
+    std::fill(per_particle->begin() + n, per_particle->end(), 0.0f);
+  }
   for (size_t m = 0; m < nm; ++m) {
     const MaterialConstants& c = d.mc[m];
     const float scale =
