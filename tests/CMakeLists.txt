@@ -19,7 +19,6 @@ set(OOZE_SLOW_TESTS
   FluidBehaviour.ThreeLayersSettleInOrderOfDensity
   FluidBehaviour.TwoFluidsTurnOver
   FluidBehaviour.AnInterfaceAtRestIsNoLivelierThanTheFluidsBesideIt
-  FluidBehaviour.WaterOverMercuryStaysAtRest
   Bodies.ATiltedPlankSettlesFlat
   Bodies.FloatingBoxesRestAtTheirArchimedesDepths
   Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface

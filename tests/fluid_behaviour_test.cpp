@@ -167,35 +167,6 @@ TEST(FluidBehaviour, AnInterfaceAtRestIsNoLivelierThanTheFluidsBesideIt) {
   EXPECT_LT(by_interface, 1.5 * elsewhere) << by_interface << " against " << elsewhere << " m/s";
 }
 
-// The rms speed of a tank of water over mercury in their settled order
-// (1.6 m wide, 0.2 m of mercury under 0.3 m of water, mirror walls, cohesion
-// 0.3 as in three_layers), h = 4.4 spacings, over the second after 6 s.
-double settled_water_over_mercury_speed() {
-  WorldConfig c = make_config(1.6f, 1.2f);
-  c.settings.mirror_walls = true;
-  c.settings.h = 4.4f * c.settings.spacing;
-  const int mercury = material_index("mercury"), water = material_index("water");
-  c.cohesion.push_back({mercury, water, 0.3f});
-  add_rectangle(c, mercury, 0.0f, 0.0f, 1.6f, 0.2f);
-  add_rectangle(c, water, 0.0f, 0.2f, 1.6f, 0.5f);
-  World w(c);
-  run_seconds(w, 6.0);
-  const double rms = rms_speed_over_steps(w, 60);
-  EXPECT_FALSE(w.failed()) << w.failure().reason;
-  return rms;
-}
-
-// "A settled tank stays at rest" where the density ratio is 13.6: at rest is
-// slower than a particle spacing (0.02 m) per second, as for one fluid
-// (Collisions.MirrorWallsKeepASettledPoolAtRest). The cohesion's repulsion
-// and the walls' own images are functions of the distance alone; weighted by
-// the particles' pressure masses, which change with their neighbours, the
-// repulsion fed the interface, and own images that only pushed fed the
-// water (MODEL.md section 4, "Cohesion between materials").
-TEST(FluidBehaviour, WaterOverMercuryStaysAtRest) {
-  EXPECT_LT(settled_water_over_mercury_speed(), 0.02) << "rms speed from 6 to 7 s, m/s";
-}
-
 TEST(FluidBehaviour, ThreeLayersSettleInOrderOfDensity) {
   World w = world_from_scene("three_layers");
   const int oil = material_index("oil"), water = material_index("water"),

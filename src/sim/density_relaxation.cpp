@@ -202,11 +202,9 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   // iteration's pressure increments.
   const bool with_cohesion_repulsion =
       in.derived.any_cohesion_shortfall && iteration == 0 && !one_material;
-  // The pairs' terms at rest: for the cohesion's repulsion, and for the
-  // walls' own images (wall_boundary.cpp), likewise once a substep.
-  const bool with_rest_terms = with_cohesion_repulsion || (mirror_walls && iteration == 0);
-  RestPairTerms& rest = scratch.rest_pair_terms;
-  if (with_rest_terms) rest_pair_terms(in.derived, policy, dt2, inv_h, with_forces, &rest);
+  RestPairPressures& rest = scratch.rest_pair_pressures;
+  if (with_cohesion_repulsion)
+    rest_pair_pressures(in.derived, policy, dt2, inv_h, n, simd::kLanes, &rest);
 
   with_mass_law(law, [&](auto law_constant) {
     constexpr bool kForces = decltype(law_constant)::value == PairMassLaw::kPressureMasses;
@@ -268,6 +266,11 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
           force[i] = pressure_mass * pressure[i];
           force_near[i] = pressure_mass * pressure_near[i];
         }
+        if (with_cohesion_repulsion) {
+          const float weight = kForces ? pressure_mass : 1.0f;
+          rest.force[i] = weight * rest.pressure[mat[i]];
+          rest.force_near[i] = weight * rest.pressure_near[mat[i]];
+        }
       }
     });
   });
@@ -293,22 +296,17 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
     // mass; otherwise the pressures as the paper has them.
     const float* p = kForces ? force : pressure;
     const float* p_near = kForces ? force_near : pressure_near;
-    // The cohesion's repulsion of each pair of materials: its shortfall times
-    // the pair's term at rest (world_state.hpp, cohesion_repulsion).
-    std::vector<float>& repulsion = scratch.cohesion_repulsion_terms;
-    repulsion.assign(2 * nm * nm, 0.0f);
-    if (with_cohesion_repulsion)
-      for (size_t pair = 0; pair < nm * nm; ++pair) {
-        const float shortfall = in.derived.pair_cohesion_shortfall[pair];
-        repulsion[2 * pair] = shortfall * rest.linear[pair];
-        repulsion[2 * pair + 1] = shortfall * rest.quadratic[pair];
-      }
-    const float* repulsion_terms = repulsion.data();
+    // Each particle's rest pressures for the cohesion's repulsion (padded).
+    const float* rest_force = with_cohesion_repulsion ? rest.force.data() : pressure;
+    const float* rest_force_near = with_cohesion_repulsion ? rest.force_near.data() : pressure_near;
+    const float* shortfall = in.derived.pair_cohesion_shortfall.data();
     sweep_pairs_once<2>(in.grid, in.pool, displacements, [&](uint32_t i) {
       const size_t mi = mat[i];
       const vfloat xi = simd::splat(x[i]), yi = simd::splat(y[i]);
       const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
       const vfloat mass_i = simd::splat(mass[mi]), inv_mass_i = simd::splat(1.0f / mass[mi]);
+      const vfloat rest_i = simd::splat(rest_force[i]),
+                   rest_near_i = simd::splat(rest_force_near[i]);
       return [=](uint32_t j, vint valid, vfloat* to_i, vfloat* to_j) {
         const vfloat dx = simd::load(x + j) - xi, dy = simd::load(y + j) - yi;
         const vfloat r2 = dx * dx + dy * dy;
@@ -323,23 +321,24 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
         // impulse J_ij.
         vfloat d = (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
                    ((p_i + simd::load(p + j)) * a + (p_near_i + simd::load(p_near + j)) * a * a);
-        vfloat attract = uniform_attraction;
-        vfloat repulsion_a = zero, repulsion_a2 = zero;  // shortfall x the pair's term at rest
+        vfloat attract = uniform_attraction, cohesion_shortfall = zero;
         if constexpr (!kOneMaterial) {
           for (int k = 0; k < simd::kLanes; ++k) {
             if (!valid[k]) continue;  // past the range: mat has no entry there
             const size_t pair = mi * nm + mat[j + k];
             attract[k] = attraction[pair];
-            repulsion_a[k] = repulsion_terms[2 * pair];
-            repulsion_a2[k] = repulsion_terms[2 * pair + 1];
+            cohesion_shortfall[k] = shortfall[pair];
           }
         }
         d = simd::select(d < zero, d * attract, d);
         if constexpr (!kOneMaterial) {
           // The cohesion's fixed repulsion (world_state.hpp, cohesion_repulsion).
-          if (with_cohesion_repulsion)
-            d += simd::max(zero, zero - (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
-                                            (repulsion_a * a + repulsion_a2 * a * a));
+          if (with_cohesion_repulsion) {
+            const vfloat rest_d = (kLaw == PairMassLaw::kMassSplit ? dt2v : half_dt2v) *
+                                  ((rest_i + simd::load(rest_force + j)) * a +
+                                   (rest_near_i + simd::load(rest_force_near + j)) * a * a);
+            d += cohesion_shortfall * simd::max(zero, zero - rest_d);
+          }
         }
         // The unit vector from i to j; particles on top of each other (rare)
         // get a fixed direction for the pair instead.
@@ -365,7 +364,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   float* disp_y = out.disp_y.data();
   const PassPressureArrays pressure_arrays{pressure, pressure_near, with_forces ? force : nullptr,
                                            with_forces ? force_near : nullptr,
-                                           with_rest_terms ? &rest : nullptr};
+                                           with_cohesion_repulsion ? &rest : nullptr};
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];

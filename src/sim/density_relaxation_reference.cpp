@@ -70,16 +70,14 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
   const bool with_forces = !one_material && in.settings.relaxation.pressure_masses;
   // The cohesion's fixed repulsion between materials (world_state.hpp).
   const bool with_cohesion_repulsion = in.derived.any_cohesion_shortfall && !one_material;
-  // The pairs' terms at rest, for the cohesion and the walls' own images.
-  const bool with_rest_terms = with_cohesion_repulsion || mirror_walls;
-  RestPairTerms& rest = scratch.rest_pair_terms;
-  if (with_rest_terms)
-    rest_pair_terms(in.derived, in.settings.relaxation, dt2, inv_h, with_forces, &rest);
+  RestPairPressures& rest = scratch.rest_pair_pressures;
+  if (with_cohesion_repulsion)
+    rest_pair_pressures(in.derived, in.settings.relaxation, dt2, inv_h, n, 0, &rest);
   const auto pair_cohesion_repulsion = [&](size_t i, size_t j, float a, float scale) {
-    const size_t pair = mat[i] * nm + mat[j];
-    const float w = in.derived.pair_cohesion_shortfall[pair];
+    const size_t mi = mat[i], mj = mat[j];
+    const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
     if (!with_cohesion_repulsion || w == 0.0f) return 0.0f;
-    return cohesion_repulsion(w, scale * rest.at(pair, a));
+    return cohesion_repulsion(w, scale * rest.pair_term(i, j, a));
   };
 
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
@@ -112,6 +110,11 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       pressure_near[i] = m.k_near * rho_near * scale;  // Alg. 2 line 12
       force[i] = pressure_mass * pressure[i];
       force_near[i] = pressure_mass * pressure_near[i];
+      if (with_cohesion_repulsion) {
+        const float weight = with_forces ? pressure_mass : 1.0f;
+        rest.force[i] = weight * rest.pressure[mat[i]];
+        rest.force_near[i] = weight * rest.pressure_near[mat[i]];
+      }
     }
   });
 
@@ -170,7 +173,7 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       add_boundary_displacement(
           in, boundary, i, x, y,
           {pressure, pressure_near, with_forces ? force : nullptr,
-           with_forces ? force_near : nullptr, with_rest_terms ? &rest : nullptr},
+           with_forces ? force_near : nullptr, with_cohesion_repulsion ? &rest : nullptr},
           dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;

@@ -12,10 +12,9 @@
 // masses over i's mass). A neighbour's image pulls with the pair's
 // attraction factor as well as pushing: at rest the images balance the real
 // neighbours through both, and images that only pushed fed the fluid (a pool
-// at 4.4 spacings boiled). The particle's own image pulls as little at rest
-// as Clavet's walls do without stickiness: its pull at rest is taken back by
-// a fixed repulsion (own_image_term), which would otherwise hold a lone drop
-// to a wall.
+// at 4.4 spacings boiled). The particle's own image only pushes: its pull
+// would hold a lone drop to a wall, which Clavet's walls do only through
+// stickiness.
 // Only where there is fluid is there an image, so a free surface meeting a
 // wall stays free. The walls are fixed: the image's share of the push goes
 // nowhere. WorldSettings::mirror_walls turns this on.
@@ -23,7 +22,6 @@
 // These scalar loops are the scalar reference's (density_relaxation_reference.cpp);
 // the relaxation's passes sum the same terms eight candidates at a time
 // (wall_images.cpp).
-#include <algorithm>
 #include <cmath>
 
 #include "wall_mirrors.hpp"
@@ -49,20 +47,6 @@ void for_each_image(const NeighbourPassInputs& in, size_t i, const float* x, con
         if (r2 < h2 && r2 > 0) fn(j, dx, dy, r2);
       }
   });
-}
-
-// The particle's own image's term: the pair's, as between two materials
-// whose cohesion is 0 (density_relaxation.cpp). A net attraction is scaled by
-// the attraction factor t, and all of the pull t gives at rest is taken back
-// as a fixed repulsion, t max(0, -rest_d), a function of the distance to the
-// wall alone. At rest it pushes as an image that only pushes would, so the
-// wall holds no fluid; away from rest it follows the pressures as any pair's
-// term does, so it feeds the fluid no energy (MODEL.md section 7). Without
-// the terms at rest (later iterations, which apply pressure increments) it
-// only pushes.
-float own_image_term(float d, float rest_d, float attraction, bool with_rest) {
-  if (!with_rest) return std::max(d, 0.0f);
-  return (d < 0 ? d * attraction : d) + cohesion_repulsion(attraction, rest_d);
 }
 
 }  // namespace
@@ -102,20 +86,16 @@ Vec2 wall_image_push(const NeighbourPassInputs& in, size_t i, const float* x, co
                           mass_i
                     : dt2 * ((pressure[i] + pressure[j]) * a +
                              (pressure_near[i] + pressure_near[j]) * a * a);
-    const size_t pair = mi * in.nmat() + mj;
-    const float rest_d = pressures.rest ? (force ? 0.5f * dt2 : dt2) * pressures.rest->at(pair, a) /
-                                              (force ? mass_i : 1.0f)
-                                        : 0.0f;
-    if (j == i) {
-      d = own_image_term(d, rest_d, in.derived.pair_attraction[mi * in.nmat() + mi],
-                         pressures.rest != nullptr);
-    } else {
-      // A net attraction scaled by the pair's attraction factor, as between
-      // particles; where materials differ, the cohesion's fixed repulsion
-      // (density_relaxation.cpp).
-      if (d < 0) d *= in.derived.pair_attraction[mi * in.nmat() + mj];
-      const float shortfall = in.derived.pair_cohesion_shortfall[mi * in.nmat() + mj];
-      if (pressures.rest && shortfall != 0.0f) d += cohesion_repulsion(shortfall, rest_d);
+    // A net attraction scaled by the pair's attraction factor, as between
+    // particles; the particle's own image only pushes (MODEL.md section 7).
+    if (d < 0) d = j == i ? 0.0f : d * in.derived.pair_attraction[mi * in.nmat() + mj];
+    const float shortfall = in.derived.pair_cohesion_shortfall[mi * in.nmat() + mj];
+    if (pressures.rest && shortfall != 0.0f) {
+      // The cohesion's fixed repulsion (density_relaxation.cpp)
+      const RestPairPressures& rest = *pressures.rest;
+      const float rest_d =
+          (force ? 0.5f * dt2 : dt2) * rest.pair_term(i, j, a) / (force ? mass_i : 1.0f);
+      d += cohesion_repulsion(shortfall, rest_d);
     }
     const float share = force ? d : d * mc[mj].mass / (mass_i + mc[mj].mass);  // lines 19-20
     push.x -= share * dx / r;

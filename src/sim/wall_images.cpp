@@ -77,11 +77,6 @@ Vec2 wall_image_push_eight_lanes(const NeighbourPassInputs& in, size_t i, const 
   const vfloat p_i = simd::splat(p[i]), p_near_i = simd::splat(p_near[i]);
   const vfloat scale = simd::splat(forces ? 0.5f * dt2 : dt2);
   const vfloat mass_i = simd::splat(mc[mat[i]].mass);
-  const bool with_cohesion = pressures.rest && !one_material && in.derived.any_cohesion_shortfall;
-  // The own pair's term at rest (RestPairTerms), for the particle's own image.
-  const bool own_rest = pressures.rest != nullptr;
-  const vfloat rest_own = simd::splat(own_rest ? pressures.rest->linear[mi * nm + mi] : 0.0f);
-  const vfloat rest_own2 = simd::splat(own_rest ? pressures.rest->quadratic[mi * nm + mi] : 0.0f);
   vfloat push_x = zero, push_y = zero;
   for_each_image_block(in, i, x, y, [&](uint32_t j, vint on, vfloat dx, vfloat dy, vfloat r2) {
     const vfloat r = simd::sqrt(r2), a = one - r * inv_h;
@@ -92,33 +87,26 @@ Vec2 wall_image_push_eight_lanes(const NeighbourPassInputs& in, size_t i, const 
     if (forces) d = d / mass_i;
     // A net attraction scaled by the pair's attraction factor, as between
     // particles: a neighbour's image pulls as well as pushes, so that at rest
-    // it cancels the real neighbours' pull on average (MODEL.md section 7).
+    // it cancels the real neighbours' pull on average. The particle's own
+    // image only pushes: its pull would hold a lone drop to a wall, which
+    // Clavet's walls do only through stickiness (MODEL.md section 7).
     vfloat attract = own_attraction;
     if (!one_material)
       for (int k = 0; k < simd::kLanes; ++k)
         if (on[k]) attract[k] = attraction[mi * nm + mat[j + k]];
-    const vint own = on & (simd::lane_index(static_cast<int32_t>(j)) == own_lane);
-    if (own_rest) {
-      // The particle's own image: the pair's term with cohesion 0, so that
-      // at rest it only pushes (wall_boundary.cpp, own_image_term).
-      vfloat rest_d = scale * (rest_own * a + rest_own2 * a * a);
-      if (forces) rest_d = rest_d / mass_i;
-      const vfloat own_d = simd::select(d < zero, d * own_attraction, d) +
-                           own_attraction * simd::max(zero, zero - rest_d);
-      d = simd::select(own, own_d, simd::select(d < zero, d * attract, d));
-    } else {
-      d = simd::select(d < zero, simd::select(own, zero, d * attract), d);
-    }
-    if (with_cohesion) {
+    const vint own = simd::lane_index(static_cast<int32_t>(j)) == own_lane;
+    d = simd::select(d < zero, simd::select(own, zero, d * attract), d);
+    if (pressures.rest) {
       // The cohesion's fixed repulsion between unlike materials, as between
       // particles (density_relaxation.cpp); a particle's own image is alike.
-      const RestPairTerms& rest = *pressures.rest;
+      const RestPairPressures& rest = *pressures.rest;
       for (int k = 0; k < simd::kLanes; ++k) {
         if (!on[k]) continue;
-        const size_t pair = mi * nm + mat[j + k];
-        const float w = in.derived.pair_cohesion_shortfall[pair];
+        const size_t mj = mat[j + k];
+        const float w = in.derived.pair_cohesion_shortfall[mi * nm + mj];
         if (w == 0.0f) continue;
-        const float rest_d = scale[k] * rest.at(pair, a[k]) / (forces ? mass_i[k] : 1.0f);
+        const float rest_d =
+            scale[k] * rest.pair_term(i, j + k, a[k]) / (forces ? mass_i[k] : 1.0f);
         d[k] += cohesion_repulsion(w, rest_d);
       }
     }

@@ -75,25 +75,25 @@ inline float relaxation_softening(float dt2_kappa) {
   return 1.0f + kJacobiCoupling * std::max(0.0f, dt2_kappa - kPapersPassLimit);
 }
 
-// The term of each pair of materials at rest, as a pass at dt applies it:
-// (R_i + R_j)(1 - q) + (R_near_i + R_near_j)(1 - q)^2, with each material's
-// pressure and near-pressure on the lattice (normalised at its densities),
-// times a fixed mass for the pair where the pair's term is an impulse
-// (pressure masses): the harmonic mean 2 m_i m_j / (m_i + m_j), which is m
-// for a like pair. The term at rest is then a function of the distance
-// alone. The particles' own pressure masses change with their neighbours, and
-// a repulsion weighted by them fed the mercury's interfaces (MODEL.md
-// section 4, "Cohesion between materials").
-struct RestPairTerms {
-  std::vector<float> linear, quadratic;  // per pair of materials, i * nm + j
-  float at(size_t pair, float a) const { return linear[pair] * a + quadratic[pair] * a * a; }
+// Each material's pressure and near-pressure at rest on the lattice, as a
+// pass at dt applies them (normalised at the lattice's densities), and each
+// particle's R_i and R_near_i: its material's, times its pressure mass where
+// the pair's term is an impulse (pressure masses). The cohesion's fixed
+// repulsion is (1 - cohesion) of the pull they give a pair, the pull the
+// pair's term would give at rest.
+struct RestPairPressures {
+  std::vector<float> pressure, pressure_near;  // per material
+  std::vector<float> force, force_near;        // per particle, padded with zeros
+  // (R_i + R_j)(1 - q) + (R_near_i + R_near_j)(1 - q)^2 of the pair (i, j), a = 1 - q.
+  float pair_term(size_t i, size_t j, float a) const {
+    return (force[i] + force[j]) * a + (force_near[i] + force_near[j]) * a * a;
+  }
 };
 // The cohesion's fixed pair repulsion, added to a pair's D_ij (or J_ij): the
-// shortfall of the pair's net pull at rest, with rest_d the pair's term at
-// rest (RestPairTerms, times dt^2 or dt^2 / 2) where negative. It depends on
-// the distance alone, so it is a pair potential's force and gives the fluids
-// no energy (MODEL.md section 4). The walls' own images take back their pull
-// at rest the same way (wall_boundary.cpp).
+// shortfall of the pair's net pull at rest, rest_d = (dt^2 or dt^2 / 2)
+// ((R_i + R_j)(1 - q) + (R_near_i + R_near_j)(1 - q)^2) where negative. It
+// depends on the distance alone, so it is a pair potential's force and gives
+// the fluids no energy (MODEL.md section 4).
 inline float cohesion_repulsion(float shortfall, float rest_d) {
   return shortfall * std::max(0.0f, -rest_d);
 }
@@ -199,12 +199,19 @@ struct DerivedConstants {
   bool any_springs = false, any_viscosity = false;
 };
 
-// Fills out with each pair of materials' term at rest (RestPairTerms above);
-// impulses: whether the pair's term is an impulse (pressure masses).
-inline void rest_pair_terms(const DerivedConstants& d, const RelaxationPolicy& policy, float dt2,
-                            float inv_h, bool impulses, RestPairTerms* out) {
+// Fills out with each material's rest pair pressures (RestPairPressures above).
+// force and force_near are sized for n particles and padding zeros past them;
+// the density pass fills the first n.
+inline void rest_pair_pressures(const DerivedConstants& d, const RelaxationPolicy& policy,
+                                float dt2, float inv_h, size_t n, size_t padding,
+                                RestPairPressures* out) {
   const size_t nm = d.mc.size();
-  std::vector<float> pressure(nm), pressure_near(nm);
+  out->pressure.resize(nm);
+  out->pressure_near.resize(nm);
+  for (std::vector<float>* per_particle : {&out->force, &out->force_near}) {
+    per_particle->resize(n + padding);
+    std::fill(per_particle->begin() + n, per_particle->end(), 0.0f);
+  }
   for (size_t m = 0; m < nm; ++m) {
     const MaterialConstants& c = d.mc[m];
     const float scale =
@@ -212,18 +219,9 @@ inline void rest_pair_terms(const DerivedConstants& d, const RelaxationPolicy& p
                     ? relaxation_softening(
                           dt2 * pressure_response(c, d.rest_density, d.rest_near_density, inv_h))
                     : 1.0f);
-    pressure[m] = scale * c.k * (d.rest_density - c.rho0);      // Alg. 2 line 11 at rest
-    pressure_near[m] = scale * c.k_near * d.rest_near_density;  // line 12
+    out->pressure[m] = scale * c.k * (d.rest_density - c.rho0);      // Alg. 2 line 11 at rest
+    out->pressure_near[m] = scale * c.k_near * d.rest_near_density;  // line 12
   }
-  out->linear.resize(nm * nm);
-  out->quadratic.resize(nm * nm);
-  for (size_t i = 0; i < nm; ++i)
-    for (size_t j = 0; j < nm; ++j) {
-      const float mi = d.mc[i].mass, mj = d.mc[j].mass;
-      const float pair_mass = impulses ? 2.0f * mi * mj / (mi + mj) : 1.0f;
-      out->linear[i * nm + j] = pair_mass * (pressure[i] + pressure[j]);
-      out->quadratic[i * nm + j] = pair_mass * (pressure_near[i] + pressure_near[j]);
-    }
 }
 
 // Arrays lent to a pass for as long as it runs, on the thread that runs the
@@ -297,8 +295,7 @@ struct RelaxationScratch {
   std::vector<float> pressure_force, pressure_force_near;  // times the pressure mass
   std::vector<float> applied_pressure, applied_pressure_near;
   std::vector<float> last_increment, last_increment_near;
-  RestPairTerms rest_pair_terms;                // for the cohesion's fixed repulsion and the walls
-  std::vector<float> cohesion_repulsion_terms;  // per pair of materials, the pass's
+  RestPairPressures rest_pair_pressures;  // for the cohesion's fixed repulsion
 };
 
 // The coarse density projection (density_projection.cpp): the points the
@@ -535,9 +532,9 @@ struct PassPressureArrays {
   const float* pressure_near;
   const float* force = nullptr;
   const float* force_near = nullptr;
-  // The pairs' terms at rest (RestPairTerms), for the cohesion's fixed
-  // repulsion and the walls' own images; null in later iterations.
-  const RestPairTerms* rest = nullptr;
+  // The cohesion's fixed repulsion (cohesion_repulsion), for this pass;
+  // null where no pair of materials falls short of full cohesion.
+  const RestPairPressures* rest = nullptr;
 };
 // Adds to (dx, dy) the push of the body boundary on particle i, with the
 // pass's pressures, and keeps it in boundary.push_x/y[i] (body_boundary.cpp).
