@@ -82,6 +82,13 @@ TEST_P(ReferencePasses, MassSplitRelaxationMatchesTheScalarReference) {
   expect_relaxation_matches_the_reference(w);
 }
 
+// The surface tension as the pressure's slope below the lattice density.
+TEST_P(ReferencePasses, PressureAttractionRelaxationMatchesTheScalarReference) {
+  World w = world_in_motion(GetParam(), 30,
+                            {"relaxation.attraction=pressure", "domain.mirror_walls=true"});
+  expect_relaxation_matches_the_reference(w);
+}
+
 TEST_P(ReferencePasses, ViscosityMatchesTheScalarReference) {
   World w = world_in_motion(GetParam(), 30);
   detail::WorldState& s = w.state();

@@ -145,6 +145,7 @@ TEST(RelaxationPolicy, SaveLoadKeepsThePolicyAndContinuesBitIdentically) {
   WorldConfig c = fast_dam_break(false, 2, 0);
   c.settings.relaxation.tolerance = 1.5f;
   c.settings.relaxation.chebyshev = true;
+  c.settings.relaxation.attraction = AttractionLaw::kPressure;
   World straight(c);
   World first(c);
   for (int k = 0; k < 10; ++k) {
@@ -156,6 +157,7 @@ TEST(RelaxationPolicy, SaveLoadKeepsThePolicyAndContinuesBitIdentically) {
   EXPECT_FALSE(resumed.settings().relaxation.normalised);
   EXPECT_FLOAT_EQ(resumed.settings().relaxation.tolerance, 1.5f);
   EXPECT_TRUE(resumed.settings().relaxation.chebyshev);
+  EXPECT_EQ(resumed.settings().relaxation.attraction, AttractionLaw::kPressure);
   for (int k = 0; k < 10; ++k) {
     straight.step();
     resumed.step();

@@ -472,11 +472,13 @@ TEST(SceneLoad, RelaxationPolicy) {
   EXPECT_EQ(defaults.projection_cell, 0.0f);
   EXPECT_TRUE(defaults.pressure_masses);
   EXPECT_TRUE(defaults.cohesion_repulsion);
+  EXPECT_EQ(defaults.attraction, AttractionLaw::kPairs);
   const RelaxationPolicy p =
       parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2,)"
                        R"( "chebyshev": true, "projection_cell": 2.5, "pressure_masses": false,)"
-                       R"( "cohesion_repulsion": false})"))
+                       R"( "cohesion_repulsion": false, "attraction": "pressure"})"))
           .config.settings.relaxation;
+  EXPECT_EQ(p.attraction, AttractionLaw::kPressure);
   EXPECT_FALSE(p.pressure_masses);
   EXPECT_FALSE(p.cohesion_repulsion);
   EXPECT_FLOAT_EQ(p.projection_cell, 2.5f);
@@ -543,6 +545,9 @@ TEST(SceneErrors, RelaxationOutOfRange) {
             "test.json:1:68: relaxation.iterations: must be in [1, 64], got 0");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"normalised": "yes"})")),
             "test.json:1:68: relaxation.normalised: must be true or false, got string \"yes\"");
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"attraction": "pair"})")),
+            "test.json:1:68: relaxation.attraction: must be one of \"pairs\" or \"pressure\", got "
+            "string \"pair\" (did you mean \"pairs\"?)");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"tolerance": 0.5})")),
             "test.json:1:67: relaxation.tolerance: must be >= 1, got 0.5");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"projection_cell": -1})")),

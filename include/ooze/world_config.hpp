@@ -120,6 +120,17 @@ struct SubstepPolicy {
   float cfl = 0.4f;  // adaptive: a particle moves at most cfl * h per substep
 };
 
+// How a material's surface tension t weakens the relaxation's attraction
+// (docs/MODEL.md section 4, "The attraction as a softened pressure").
+enum class AttractionLaw {
+  // A pair's net attraction (D_ij < 0) is scaled by t. Not the gradient of an
+  // energy: at 60 neighbours or many substeps it gives a fluid at rest energy.
+  kPairs,
+  // Below the lattice density the pressure rises with slope t k instead of k;
+  // every pair's term is whole. The pass is the gradient of an energy at any t.
+  kPressure,
+};
+
 // How the double density relaxation (Clavet et al. 2005 Alg. 2) is solved in a
 // substep (docs/MODEL.md section 9). One iteration, not normalised, is the
 // paper's pass in its Jacobi form.
@@ -163,6 +174,9 @@ struct RelaxationPolicy {
   // the net attraction scaled by cohesion x tension, the law of sessions 1 to
   // 18. One material is the same either way.
   bool cohesion_repulsion = true;
+  // How the surface tension weakens the attraction (AttractionLaw above). At
+  // t = 1 both laws are the paper's pass.
+  AttractionLaw attraction = AttractionLaw::kPairs;
 };
 
 // The narrowest projection cell, in h: narrower cells hold too few particles

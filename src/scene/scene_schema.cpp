@@ -213,7 +213,7 @@ class SceneReader {
     RelaxationPolicy& policy = settings().relaxation;
     ObjectReader o(values_, v, "relaxation",
                    {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell",
-                    "pressure_masses", "cohesion_repulsion"});
+                    "pressure_masses", "cohesion_repulsion", "attraction"});
     if (auto n =
             o.integer("iterations", Range{Range::Bound::kClosed, 1, Range::Bound::kClosed, 64}))
       policy.iterations = static_cast<int>(*n);
@@ -223,6 +223,8 @@ class SceneReader {
     if (auto b = o.boolean("chebyshev")) policy.chebyshev = *b;
     if (auto b = o.boolean("pressure_masses")) policy.pressure_masses = *b;
     if (auto b = o.boolean("cohesion_repulsion")) policy.cohesion_repulsion = *b;
+    if (auto law = o.choice("attraction", {"pairs", "pressure"}))
+      policy.attraction = *law == "pressure" ? AttractionLaw::kPressure : AttractionLaw::kPairs;
     if (auto c = o.number("projection_cell", Range::at_least(0))) {
       if (*c > 0 && *c < kMinProjectionCell)
         log_.at_value("relaxation.projection_cell",

@@ -110,7 +110,8 @@ Json relaxation_json(const RelaxationPolicy& p) {
               {"chebyshev", p.chebyshev},
               {"projection_cell", number(p.projection_cell)},
               {"pressure_masses", p.pressure_masses},
-              {"cohesion_repulsion", p.cohesion_repulsion}};
+              {"cohesion_repulsion", p.cohesion_repulsion},
+              {"attraction", p.attraction == AttractionLaw::kPressure ? "pressure" : "pairs"}};
 }
 
 Json obstacle_json(const Obstacle& o) {

@@ -20,8 +20,9 @@
 // depend on the order or thread count.
 //
 // A net attraction (D_ij < 0) is scaled by the pair's attraction factor, the
-// materials' surface tension. Between materials whose cohesion is below 1 a
-// fixed pair repulsion takes back the shortfall of the pull at rest, so
+// materials' surface tension; with AttractionLaw::kPressure the tension is in
+// each particle's pressure instead (relaxation_pressure) and the factor is 1. Between materials
+// whose cohesion is below 1 a fixed pair repulsion takes back the shortfall of the pull at rest, so
 // immiscible fluids keep an interface (MODEL.md section 4, "Cohesion between
 // materials"); with RelaxationPolicy::cohesion_repulsion off the factor is
 // cohesion x tension instead.
@@ -110,8 +111,8 @@ struct PassPressures {
 
   void operator()(size_t i, const MaterialConstants& m, float rho_i, float rho_near_i,
                   float* pressure, float* pressure_near) const {
-    float p = m.k * (rho_i - m.rho0);      // Alg. 2 line 11
-    float p_near = m.k_near * rho_near_i;  // Alg. 2 line 12
+    float p = relaxation_pressure(m, rho_i);  // Alg. 2 line 11
+    float p_near = m.k_near * rho_near_i;     // Alg. 2 line 12
     if (policy.iterations > 1 || policy.normalised) {
       const float scale =
           policy.normalised

@@ -108,8 +108,8 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
               ? 1.0f / relaxation_softening(dt2 * pressure_response(m, rho, rho_near, inv_h))
               : 1.0f;
       scratch.strength[i] = scale;
-      pressure[i] = m.k * (rho - m.rho0) * scale;      // Alg. 2 line 11
-      pressure_near[i] = m.k_near * rho_near * scale;  // Alg. 2 line 12
+      pressure[i] = relaxation_pressure(m, rho) * scale;  // Alg. 2 line 11
+      pressure_near[i] = m.k_near * rho_near * scale;     // Alg. 2 line 12
       force[i] = pressure_mass * pressure[i];
       force_near[i] = pressure_mass * pressure_near[i];
       if (with_cohesion_repulsion) {

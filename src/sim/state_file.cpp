@@ -24,7 +24,7 @@ namespace {
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
 // 2: rigid bodies; 3: springs stored once, by owner id; 4: the relaxation
 // policy; 5: spring stiffness in m^2/s^2, mirror walls; 6: material
-// parameters in their declared order.
+// parameters in their declared order; 11: the relaxation's attraction law.
 constexpr uint32_t kVersion = World::kStateFileVersion;
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
@@ -233,6 +233,11 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   ar.scalar(set.relaxation.projection_cell);
   serialize_flag(ar, set.relaxation.pressure_masses);
   serialize_flag(ar, set.relaxation.cohesion_repulsion);
+  bool pressure_attraction = set.relaxation.attraction == AttractionLaw::kPressure;
+  serialize_flag(ar, pressure_attraction);
+  if constexpr (A::kReading)
+    set.relaxation.attraction =
+        pressure_attraction ? AttractionLaw::kPressure : AttractionLaw::kPairs;
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);

@@ -94,8 +94,15 @@ void rebuild_derived(WorldState& s) {
     // is at rest; putting that balance at the lattice density makes a fluid rest
     // at the spacing its blocks are filled at (MODEL.md section 2). The paper's
     // rho0 is a free parameter (10 in its section 7.3); this is how we choose it.
-    c.rho0 = s.rest_density + near_balance(std::clamp(m.surface_tension, 0.0f, 1.0f)) *
+    // With the tension in the pressure's slope below the lattice density
+    // (AttractionLaw::kPressure) the fluid at rest sits above it, on the
+    // paper's own slope: the zero is the paper's, at tension 1.
+    const bool softened = set.relaxation.attraction == AttractionLaw::kPressure;
+    const float tension = std::clamp(m.surface_tension, 0.0f, 1.0f);
+    c.rho0 = s.rest_density + near_balance(softened ? 1.0f : tension) *
                                   (c.k > 0 ? c.k_near / c.k : 0.0f) * s.rest_near_density;
+    c.rho_soften = softened ? s.rest_density : 0.0f;
+    c.tension = softened ? tension : 1.0f;
     c.sigma = m.viscosity_linear / (h * h) * ratios.linear_viscosity;
     c.beta = m.viscosity_quadratic / h * ratios.quadratic_viscosity;
     c.springs = m.springs;
@@ -126,7 +133,9 @@ void rebuild_derived(WorldState& s) {
   for (size_t a = 0; a < nm; ++a)
     for (size_t b = 0; b < nm; ++b) {
       const float tension =
-          std::min(s.materials[a].surface_tension, s.materials[b].surface_tension);
+          s.settings.relaxation.attraction == AttractionLaw::kPressure
+              ? 1.0f
+              : std::min(s.materials[a].surface_tension, s.materials[b].surface_tension);
       const float cohesion = s.cohesion[a * nm + b];
       s.pair_attraction[a * nm + b] = shortfall_as_repulsion ? tension : cohesion * tension;
       if (shortfall_as_repulsion && cohesion != 1.0f) {

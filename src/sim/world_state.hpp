@@ -49,7 +49,19 @@ struct MaterialConstants {
   float alpha_stretch = 0, alpha_compress = 0;  // 1/s
   float tear_ratio = 0;
   float friction = 0, stickiness = 0, stick_distance = 0;
+  // AttractionLaw::kPressure: below rho_soften the pressure's slope is
+  // tension k (0: the pressure is the paper's at every density).
+  float rho_soften = 0, tension = 1;
 };
+
+// Alg. 2 line 11, P = k (rho - rho0), and with AttractionLaw::kPressure the
+// slope t k below the lattice density: P = k (rho_l - rho0) + t k (rho - rho_l).
+// Either is a function of the particle's own density, so the pass stays the
+// gradient of sum_i (h / 4) integral P d rho (docs/MODEL.md section 4).
+inline float relaxation_pressure(const MaterialConstants& m, float rho) {
+  if (rho >= m.rho_soften) return m.k * (rho - m.rho0);
+  return m.k * ((m.rho_soften - m.rho0) + m.tension * (rho - m.rho_soften));
+}
 
 // How fast a particle's own pressures change its density and near-density in
 // a relaxation pass, per dt^2 (docs/MODEL.md section 9): pushing its
@@ -186,7 +198,9 @@ struct DerivedConstants {
   // tension_b), times cohesion(a, b) with RelaxationPolicy::cohesion_repulsion
   // off. With it on, the cohesion's shortfall min(tension_a, tension_b)
   // (1 - cohesion(a, b)) of the rest state's pull, which a fixed pair
-  // repulsion takes back (cohesion_repulsion below).
+  // repulsion takes back (cohesion_repulsion below). With
+  // AttractionLaw::kPressure the tension is in the pressures instead, and
+  // counts as 1 here.
   std::vector<float> pair_attraction;
   std::vector<float> pair_cohesion_shortfall;
   bool any_cohesion_shortfall = false;
@@ -219,8 +233,8 @@ inline void rest_pair_pressures(const DerivedConstants& d, const RelaxationPolic
                     ? relaxation_softening(
                           dt2 * pressure_response(c, d.rest_density, d.rest_near_density, inv_h))
                     : 1.0f);
-    out->pressure[m] = scale * c.k * (d.rest_density - c.rho0);      // Alg. 2 line 11 at rest
-    out->pressure_near[m] = scale * c.k_near * d.rest_near_density;  // line 12
+    out->pressure[m] = scale * relaxation_pressure(c, d.rest_density);  // Alg. 2 line 11 at rest
+    out->pressure_near[m] = scale * c.k_near * d.rest_near_density;     // line 12
   }
 }
 
