@@ -214,16 +214,9 @@ TEST(RelaxationEnergy, WithTheTensionInThePressureAPoolStaysAtRestAtManySubsteps
   add_rectangle(c, material_index("water"), 0.0f, 0.0f, 1.0f, 0.4f);
   World w(c);
   run_seconds(w, 6.0);
-  double mean_square = 0;
-  constexpr int kSamples = 8;
-  for (int k = 0; k < kSamples; ++k) {
-    run_seconds(w, 0.25);
-    for (size_t i = 0; i < w.particle_count(); ++i)
-      mean_square += (w.vx()[i] * w.vx()[i] + w.vy()[i] * w.vy()[i]) /
-                     (kSamples * static_cast<double>(w.particle_count()));
-  }
+  const double rms = rms_speed_over_steps(w, 120);
   ASSERT_FALSE(w.failed()) << w.failure().reason;
-  EXPECT_LT(std::sqrt(mean_square), 0.02) << "rms speed from 6 to 8 s, m/s";
+  EXPECT_LT(rms, 0.02) << "rms speed from 6 to 8 s, m/s";
 }
 
 }  // namespace
