@@ -87,9 +87,10 @@ def two_fluids(base):
              oil.mean() > water.mean())]
 
 
-def floating_boxes(base):
-    w = world("floating_boxes", base)
-    w.run(12.0)
+def floating_box_depths(w):
+    """(name, submerged fraction, angle) of each box: its area below the free
+    surface away from the boxes (the median top of 2 cm columns, plus half a
+    spacing)."""
     x, bodies = w.positions.astype(np.float64), w.bodies
     tops = []
     for k in range(int(round(2.4 / 0.02))):  # the free surface away from the boxes
@@ -106,8 +107,18 @@ def floating_boxes(base):
     for b in bodies:
         c, s = math.cos(b["angle"]), math.sin(b["angle"])
         submerged = float((b["position"][1] + s * U + c * V < surface).mean())
-        expected = b["density"] / 1000
-        out.append((f"floating_boxes at 12 s: {b['name']} submerged",
+        out.append((b["name"], submerged, b["angle"]))
+    return out
+
+
+def floating_boxes(base):
+    w = world("floating_boxes", base)
+    w.run(12.0)
+    density = {b["name"]: b["density"] for b in w.bodies}
+    out = []
+    for name, submerged, _ in floating_box_depths(w):
+        expected = density[name] / 1000
+        out.append((f"floating_boxes at 12 s: {name} submerged",
                     f"{submerged:.3f}", f"{expected:.2f} +- 0.05",
                     abs(submerged - expected) <= 0.05))
     return out

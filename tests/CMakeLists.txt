@@ -24,6 +24,7 @@ set(OOZE_SLOW_TESTS
   Bodies.ABodyBetweenTwoFluidDensitiesRestsAtTheirInterface
   Bodies.ADenseBoxSinksToTheFloor
   Bodies.APoolWithABodyHeldInItStaysAtRest
+  BodyGhosts.APoolWithABodyHeldInItStaysAtRestUnderTheSoftenedPressure
   RelaxationEnergy.WithTheTensionInThePressureAPoolStaysAtRestAtManySubsteps
   DensityProjection.HoldsAReleasedColumnWithinThreePercentOfRestAtEightSubsteps
   DensityProjection.ASettledPoolIsAsStillAsWithoutIt

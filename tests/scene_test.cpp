@@ -473,6 +473,13 @@ TEST(SceneLoad, RelaxationPolicy) {
   EXPECT_TRUE(defaults.pressure_masses);
   EXPECT_TRUE(defaults.cohesion_repulsion);
   EXPECT_EQ(defaults.attraction, AttractionLaw::kPairs);
+  EXPECT_EQ(defaults.body_boundary, BodyBoundaryModel::kTable);
+  EXPECT_EQ(defaults.body_cohesion, 1.0f);
+  const RelaxationPolicy ghosts =
+      parse_ok(minimal(R"("relaxation": {"body_boundary": "ghosts", "body_cohesion": 0.25})"))
+          .config.settings.relaxation;
+  EXPECT_EQ(ghosts.body_boundary, BodyBoundaryModel::kGhosts);
+  EXPECT_FLOAT_EQ(ghosts.body_cohesion, 0.25f);
   const RelaxationPolicy p =
       parse_ok(minimal(R"("relaxation": {"iterations": 3, "normalised": false, "tolerance": 2,)"
                        R"( "chebyshev": true, "projection_cell": 2.5, "pressure_masses": false,)"
@@ -504,6 +511,19 @@ TEST(SceneErrors, ABodyThinnerThanBox2DAllows) {
   EXPECT_EQ(error_of(text),
             "test.json:2:39: bodies[0].size: each side must be at least 0.005 m (Box2D's linear "
             "slop), got [0.2, 0.002]");
+}
+
+// A body's ghosts are built before the first step, and a surface of a
+// kilometre at h = 32 spacings needs 33 million of them: refused, at "bodies".
+TEST(SceneErrors, BodiesWhoseGhostsPassTheParticleLimit) {
+  const std::string text = R"({"domain": {"width": 1310, "height": 1310}, "h": 0.32,
+  "spacing": 0.01, "relaxation": {"body_boundary": "ghosts"},
+  "bodies": [{"shape": "box", "size": [1300, 1300], "position": [655, 655], "dynamic": false}]})";
+  EXPECT_EQ(error_of(text),
+            "test.json:3:13: bodies: the scene needs up to 33463849 ghost particles for its "
+            "bodies' surfaces (relaxation.body_boundary \"ghosts\"), more than 25000000");
+  // The table needs none.
+  EXPECT_EQ(parse_ok(text, {"relaxation.body_boundary=table"}).config.bodies.size(), 1u);
 }
 
 TEST(SceneErrors, AParticleCapBeyondTheMachine) {
@@ -548,6 +568,15 @@ TEST(SceneErrors, RelaxationOutOfRange) {
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"attraction": "pair"})")),
             "test.json:1:68: relaxation.attraction: must be one of \"pairs\" or \"pressure\", got "
             "string \"pair\" (did you mean \"pairs\"?)");
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"body_boundary": "ghost"})")),
+            "test.json:1:71: relaxation.body_boundary: must be one of \"table\" or \"ghosts\", got "
+            "string \"ghost\" (did you mean \"ghosts\"?)");
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"body_cohesion": 1.5})")),
+            "test.json:1:71: relaxation.body_cohesion: must be in [0, 1], got 1.5");
+  // The ghosts' pressures are applied whole in each pass: one iteration.
+  EXPECT_EQ(error_of(minimal(R"("relaxation": {"iterations": 2, "body_boundary": "ghosts"})")),
+            "test.json:1:88: relaxation.body_boundary: \"ghosts\" needs relaxation.iterations 1, "
+            "got 2");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"tolerance": 0.5})")),
             "test.json:1:67: relaxation.tolerance: must be >= 1, got 0.5");
   EXPECT_EQ(error_of(minimal(R"("relaxation": {"projection_cell": -1})")),

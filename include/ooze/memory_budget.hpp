@@ -18,11 +18,12 @@ struct MemoryNeed {
   int threads = 1;                 // each thread keeps its own count per grid cell
   int materials = 1;               // each pair has its constants
   double extra_ids = 0;  // ids issued beyond one per particle (a saved world's): index arrays
+  double ghosts = 0;     // bodies' ghost particles (relaxation.body_boundary "ghosts"), a bound
 };
 
 struct MemoryEstimate {
-  double particles = 0, grid = 0, tables = 0;  // bytes, by what they are for
-  double total() const { return particles + grid + tables; }
+  double particles = 0, grid = 0, tables = 0, bodies = 0;  // bytes, by what they are for
+  double total() const { return particles + grid + tables + bodies; }
 };
 
 // From a world's configuration: its particles and the materials they and the
@@ -37,12 +38,13 @@ MemoryEstimate estimate_memory(const MemoryNeed& need);
 double memory_limit();
 void set_memory_limit(double bytes);  // > 0
 
-// Why a world with this need would not fit under the limit, or "" if it does.
+// Why a world with this need would not fit under the limit, or would take
+// more ghost particles than kMaxParticles to build, or "" if neither.
 // The message gives the estimate and the part that dominates it.
 std::string memory_problem(const MemoryNeed& need);
 
 // The scene key responsible for the largest part of the estimate: "blocks",
-// "particle_cap", "domain" or "materials".
+// "particle_cap", "domain", "materials" or "bodies".
 std::string memory_key(const MemoryNeed& need);
 
 }  // namespace ooze

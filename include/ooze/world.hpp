@@ -168,7 +168,7 @@ class World {
 
   // Whole-state binary save and load; a reloaded world continues bit-identically.
   // A file of another format version is refused (state_file.cpp gives the layout).
-  static constexpr uint32_t kStateFileVersion = 11;
+  static constexpr uint32_t kStateFileVersion = 12;
   void save(std::ostream& out) const;
   static World load(std::istream& in);  // throws StateFileError
   void save_file(const std::string& path) const;

@@ -131,6 +131,18 @@ enum class AttractionLaw {
   kPressure,
 };
 
+// How a rigid body's side of a particle's neighbourhood enters the relaxation
+// (docs/MODEL.md section 13).
+enum class BodyBoundaryModel {
+  // The rest lattice continued into the body, as kernel sums tabulated against
+  // the distance to the surface, pushed with the particle's own pressures.
+  kTable,
+  // Ghost particles fixed in the body on the rest lattice, each with a density
+  // of its own: every (particle, ghost) pair is a pair of the pass, so the
+  // boundary is the gradient of the relaxation's energy. Needs one iteration.
+  kGhosts,
+};
+
 // How the double density relaxation (Clavet et al. 2005 Alg. 2) is solved in a
 // substep (docs/MODEL.md section 9). One iteration, not normalised, is the
 // paper's pass in its Jacobi form.
@@ -177,6 +189,14 @@ struct RelaxationPolicy {
   // How the surface tension weakens the attraction (AttractionLaw above). At
   // t = 1 both laws are the paper's pass.
   AttractionLaw attraction = AttractionLaw::kPairs;
+  // How bodies enter the relaxation (BodyBoundaryModel above).
+  BodyBoundaryModel body_boundary = BodyBoundaryModel::kTable;
+  // With ghosts: the share of the fluid's own pull at rest that a (particle,
+  // ghost) pair keeps, in [0, 1]; a fixed pair repulsion takes back the rest,
+  // as the cohesion between materials does. It sets the contact angle: at
+  // h = 4.4 spacings 1 wets the body and 0 meets a wall at about 90 degrees
+  // (docs/MODEL.md section 4, "The attraction as a softened pressure", item 8).
+  float body_cohesion = 1.0f;
 };
 
 // The narrowest projection cell, in h: narrower cells hold too few particles

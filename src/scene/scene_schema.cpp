@@ -211,9 +211,10 @@ class SceneReader {
 
   void read_relaxation(const Json& v) {
     RelaxationPolicy& policy = settings().relaxation;
-    ObjectReader o(values_, v, "relaxation",
-                   {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell",
-                    "pressure_masses", "cohesion_repulsion", "attraction"});
+    ObjectReader o(
+        values_, v, "relaxation",
+        {"iterations", "normalised", "tolerance", "chebyshev", "projection_cell", "pressure_masses",
+         "cohesion_repulsion", "attraction", "body_boundary", "body_cohesion"});
     if (auto n =
             o.integer("iterations", Range{Range::Bound::kClosed, 1, Range::Bound::kClosed, 64}))
       policy.iterations = static_cast<int>(*n);
@@ -225,6 +226,15 @@ class SceneReader {
     if (auto b = o.boolean("cohesion_repulsion")) policy.cohesion_repulsion = *b;
     if (auto law = o.choice("attraction", {"pairs", "pressure"}))
       policy.attraction = *law == "pressure" ? AttractionLaw::kPressure : AttractionLaw::kPairs;
+    if (auto model = o.choice("body_boundary", {"table", "ghosts"})) {
+      policy.body_boundary =
+          *model == "ghosts" ? BodyBoundaryModel::kGhosts : BodyBoundaryModel::kTable;
+      if (policy.body_boundary == BodyBoundaryModel::kGhosts && policy.iterations != 1)
+        log_.at_value("relaxation.body_boundary", "\"ghosts\" needs relaxation.iterations 1, got " +
+                                                      std::to_string(policy.iterations));
+    }
+    if (auto c = o.number("body_cohesion", Range::unit()))
+      policy.body_cohesion = static_cast<float>(*c);
     if (auto c = o.number("projection_cell", Range::at_least(0))) {
       if (*c > 0 && *c < kMinProjectionCell)
         log_.at_value("relaxation.projection_cell",

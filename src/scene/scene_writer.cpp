@@ -111,7 +111,9 @@ Json relaxation_json(const RelaxationPolicy& p) {
               {"projection_cell", number(p.projection_cell)},
               {"pressure_masses", p.pressure_masses},
               {"cohesion_repulsion", p.cohesion_repulsion},
-              {"attraction", p.attraction == AttractionLaw::kPressure ? "pressure" : "pairs"}};
+              {"attraction", p.attraction == AttractionLaw::kPressure ? "pressure" : "pairs"},
+              {"body_boundary", p.body_boundary == BodyBoundaryModel::kGhosts ? "ghosts" : "table"},
+              {"body_cohesion", number(p.body_cohesion)}};
 }
 
 Json obstacle_json(const Obstacle& o) {

@@ -57,11 +57,18 @@ void build_boundary_table(const WorldSettings& set, BoundaryTable& t) {
 bool find_body_boundaries(const NeighbourPassInputs& in, const BodyEngine* engine,
                           BodyBoundary& out) {
   const size_t n = in.n();
+  out.uses_ghosts = false;
   if (engine == nullptr || engine->size() == 0) {
     out.body.clear();  // the relaxation skips the boundary for empty arrays
     out.push_x.clear();
     out.push_y.clear();
     return false;
+  }
+  if (in.settings.relaxation.body_boundary == BodyBoundaryModel::kGhosts) {
+    out.body.clear();
+    out.uses_ghosts = true;
+    find_body_ghosts(in, *engine, out.ghosts);
+    return true;
   }
   out.body.assign(n, -1);
   out.push_x.resize(n);
@@ -104,6 +111,7 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
                               const BodyBoundary& boundary, const std::vector<BodyState>& bodies,
                               BodyEngine& engine, float dt) {
   if (bodies.empty() || boundary.empty()) return;
+  if (boundary.uses_ghosts) return apply_ghost_reactions(boundary.ghosts, bodies, engine);
   std::vector<b2Vec2> impulse(bodies.size(), b2Vec2(0, 0));
   std::vector<float> angular(bodies.size(), 0.0f);
   const float inv_dt = 1.0f / dt;
@@ -127,6 +135,7 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
 // its neighbourhood as the lattice continued into the body (the table above).
 void add_body_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& boundary,
                                size_t i, float* rho, float* rho_near) {
+  if (boundary.uses_ghosts) return add_ghost_density(in, boundary.ghosts, i, rho, rho_near);
   if (boundary.empty() || boundary.body[i] < 0) return;
   const BoundaryTable& t = in.derived.boundary_table;
   *rho += BoundaryTable::lookup(t.density, t.step, boundary.distance[i]);
@@ -150,6 +159,12 @@ void add_boundary_density(const NeighbourPassInputs& in, const BodyBoundary& bou
 void add_body_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
                                     const PassPressureArrays& pressures, float dt2, float* dx,
                                     float* dy) {
+  if (boundary.uses_ghosts) {
+    const Vec2 push = ghost_displacement(in, boundary.ghosts, i, pressures, dt2);
+    *dx += push.x;
+    *dy += push.y;
+    return;
+  }
   if (boundary.empty() || boundary.body[i] < 0) return;
   const BoundaryTable& t = in.derived.boundary_table;
   const float dist = boundary.distance[i];

@@ -30,6 +30,46 @@ BodyShape::BodyShape(const BodyDef& def, float margin) : margin_(margin) {
   }
 }
 
+bool BodyShape::row_extent(float y, float* x0, float* x1) const {
+  if (circle_) {
+    if (std::fabs(y) > radius_) return false;
+    const float half = std::sqrt(radius_ * radius_ - y * y);
+    *x0 = -half;
+    *x1 = half;
+    return true;
+  }
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  const size_t n = vertices_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 a = vertices_[i], b = vertices_[(i + 1) % n];
+    if (std::min(a.y, b.y) > y + margin_ || std::max(a.y, b.y) < y - margin_) continue;
+    // The edge's x over the band |y' - y| <= margin: its extent there.
+    for (const float level : {y - margin_, y, y + margin_}) {
+      if (a.y == b.y) {
+        lo = std::min({lo, a.x, b.x});
+        hi = std::max({hi, a.x, b.x});
+        continue;
+      }
+      const float t = std::clamp((level - a.y) / (b.y - a.y), 0.0f, 1.0f);
+      const float x = a.x + t * (b.x - a.x);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  if (!(lo <= hi)) return false;
+  *x0 = lo - margin_;
+  *x1 = hi + margin_;
+  return true;
+}
+
+float BodyShape::perimeter() const {
+  if (circle_) return 2 * 3.14159265f * radius_;
+  float sum = 0;
+  for (size_t i = 0; i < vertices_.size(); ++i)
+    sum += length(vertices_[(i + 1) % vertices_.size()] - vertices_[i]);
+  return sum;
+}
+
 // Polygon grown by a margin: a rounded polygon. Distance = distance to the
 // polygon minus the margin.
 float BodyShape::distance(Vec2 p, Vec2* normal) const {

@@ -24,6 +24,12 @@ class BodyShape {
   bool ray_entry(Vec2 a, Vec2 b, float* t, Vec2* normal) const;
   // Furthest extent from the body origin (for bounds).
   float reach() const { return reach_; }
+  // The x interval [x0, x1] that holds the shape's points at height y (local):
+  // false where the line misses it. Exact for a circle and a polygon without
+  // margin, and a superset with one.
+  bool row_extent(float y, float* x0, float* x1) const;
+  // The length of the outline (without the margin's rounding).
+  float perimeter() const;
   // Local vertices (polygon) or none (circle).
   const std::vector<Vec2>& vertices() const { return vertices_; }
   bool is_circle() const { return circle_; }

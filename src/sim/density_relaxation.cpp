@@ -374,9 +374,12 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
   });
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
-  const PassPressureArrays pressure_arrays{pressure, pressure_near, with_forces ? force : nullptr,
+  const PassPressureArrays pressure_arrays{pressure,
+                                           pressure_near,
+                                           with_forces ? force : nullptr,
                                            with_forces ? force_near : nullptr,
-                                           with_cohesion_repulsion ? &rest : nullptr};
+                                           with_cohesion_repulsion ? &rest : nullptr,
+                                           scratch.strength.data()};
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       float dx_sum = disp_x[i] + dx_below[i], dy_sum = disp_y[i] + dy_below[i];
@@ -392,6 +395,7 @@ void relaxation_displacements(const NeighbourPassInputs& in, BodyBoundary& bound
       disp_y[i] = dy_sum;
     }
   });
+  if (boundary.uses_ghosts) ghost_reactions(in, boundary.ghosts, pressure_arrays, dt2, dt);
 }
 
 }  // namespace OOZE_ISA

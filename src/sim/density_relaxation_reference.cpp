@@ -122,6 +122,14 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
 
   float* disp_x = out.disp_x.data();
   float* disp_y = out.disp_y.data();
+  const auto pressure_arrays = [&]() -> PassPressureArrays {
+    return {pressure,
+            pressure_near,
+            with_forces ? force : nullptr,
+            with_forces ? force_near : nullptr,
+            with_cohesion_repulsion ? &rest : nullptr,
+            scratch.strength.data()};
+  };
   in.pool.parallel_for(0, n, kGrain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const size_t mi = mat[i];
@@ -172,15 +180,12 @@ void relaxation_displacements_reference(const NeighbourPassInputs& in, BodyBound
       }
       // The body boundary is shared with the passes, not compared; the wall
       // images are the scalar loops, against the passes' eight-lane ones.
-      add_boundary_displacement(
-          in, boundary, i, x, y,
-          {pressure, pressure_near, with_forces ? force : nullptr,
-           with_forces ? force_near : nullptr, with_cohesion_repulsion ? &rest : nullptr},
-          dt2, &dx_sum, &dy_sum);
+      add_boundary_displacement(in, boundary, i, x, y, pressure_arrays(), dt2, &dx_sum, &dy_sum);
       disp_x[i] = dx_sum;
       disp_y[i] = dy_sum;
     }
   });
+  if (boundary.uses_ghosts) ghost_reactions(in, boundary.ghosts, pressure_arrays(), dt2, dt);
 }
 
 }  // namespace ooze::detail

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ooze/thread_pool.hpp"
+#include "world_state.hpp"
 
 namespace ooze {
 
@@ -28,6 +29,10 @@ constexpr double grid_cell_bytes(int threads) {
 }
 // Each pair of materials: cohesion, viscosities, attraction (world_state.hpp).
 constexpr double kMaterialPairBytes = 24;
+// A body's ghost particle (body_ghosts.cpp): its lattice entry (16 bytes) and
+// its per-pass arrays and grid entries (48), and while the lattice is built,
+// the hash map of the band twice as deep (two entries of some 48 bytes).
+constexpr double kGhostBytes = 160;
 
 double physical_memory() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
@@ -66,6 +71,8 @@ MemoryNeed memory_need(const WorldConfig& c, double particles,
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   need.threads = std::min(c.threads > 0 ? c.threads : hardware, ThreadPool::kMaxThreads);
   need.materials = static_cast<int>(c.materials.size());
+  for (const BodyDef& b : c.bodies)
+    need.ghosts += detail::ghost_count_bound(b, s);
   return need;
 }
 
@@ -88,6 +95,7 @@ MemoryEstimate estimate_memory(const MemoryNeed& need) {
                 need.spring_particles * kSpringParticleBytes + need.extra_ids * kIdBytes;
   e.grid = need.grid_cells * grid_cell_bytes(need.threads);
   e.tables = static_cast<double>(need.materials) * need.materials * kMaterialPairBytes;
+  e.bodies = need.ghosts * kGhostBytes;
   return e;
 }
 
@@ -101,18 +109,30 @@ void set_memory_limit(double bytes) {
 
 std::string memory_key(const MemoryNeed& need) {
   const MemoryEstimate e = estimate_memory(need);
+  if (need.ghosts > kMaxParticles) return "bodies";
+  if (e.bodies > e.particles && e.bodies > e.grid && e.bodies > e.tables) return "bodies";
   if (e.grid >= e.particles && e.grid >= e.tables) return "domain";
   if (e.tables >= e.particles) return "materials";
   return need.capped_by_sources ? "particle_cap" : "blocks";
 }
 
 std::string memory_problem(const MemoryNeed& need) {
+  if (need.ghosts > kMaxParticles) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "needs up to %.0f ghost particles for its bodies' surfaces "
+                  "(relaxation.body_boundary \"ghosts\"), more than %.0f",
+                  need.ghosts, static_cast<double>(kMaxParticles));
+    return text;
+  }
   const MemoryEstimate e = estimate_memory(need);
   if (e.total() <= limit()) return "";
-  char parts[200];
-  std::snprintf(parts, sizeof parts, "%.0f particles: %s, neighbour grid: %s, material tables: %s",
-                need.particles, megabytes(e.particles).c_str(), megabytes(e.grid).c_str(),
-                megabytes(e.tables).c_str());
+  char parts[260];
+  std::snprintf(parts, sizeof parts,
+                "%.0f particles: %s, neighbour grid: %s, material tables: %s%s%s", need.particles,
+                megabytes(e.particles).c_str(), megabytes(e.grid).c_str(),
+                megabytes(e.tables).c_str(), need.ghosts > 0 ? ", body ghosts: " : "",
+                need.ghosts > 0 ? megabytes(e.bodies).c_str() : "");
   return "needs about " + megabytes(e.total()) + " of memory (" + parts +
          "), more than the limit of " + megabytes(limit()) +
          " (--max-memory; by default 75% of this machine's memory)";

@@ -24,7 +24,8 @@ namespace {
 constexpr char kMagic[8] = {'O', 'O', 'Z', 'E', 'S', 'T', 'A', 'T'};
 // 2: rigid bodies; 3: springs stored once, by owner id; 4: the relaxation
 // policy; 5: spring stiffness in m^2/s^2, mirror walls; 6: material
-// parameters in their declared order; 11: the relaxation's attraction law.
+// parameters in their declared order; 11: the relaxation's attraction law;
+// 12: the body boundary's model and cohesion.
 constexpr uint32_t kVersion = World::kStateFileVersion;
 constexpr uint64_t kMaxPayload = uint64_t{1} << 36;  // 64 GiB: anything larger is damage
 
@@ -238,6 +239,12 @@ void serialize(A& ar, detail::WorldState& s, detail::Springs::Flat& springs) {
   if constexpr (A::kReading)
     set.relaxation.attraction =
         pressure_attraction ? AttractionLaw::kPressure : AttractionLaw::kPairs;
+  bool ghost_boundary = set.relaxation.body_boundary == BodyBoundaryModel::kGhosts;
+  serialize_flag(ar, ghost_boundary);
+  if constexpr (A::kReading)
+    set.relaxation.body_boundary =
+        ghost_boundary ? BodyBoundaryModel::kGhosts : BodyBoundaryModel::kTable;
+  ar.scalar(set.relaxation.body_cohesion);
   ar.scalar(set.particle_cap);
   ar.scalar(set.seed);
   ar.scalar(set.wall_friction);
@@ -431,6 +438,8 @@ void check_memory(const detail::WorldState& s) {
   c.settings = s.settings;
   c.materials = s.materials;
   c.sources = s.sources;
+  for (const BodyState& b : s.bodies)
+    c.bodies.push_back(b.def);  // their ghosts, if any
   MemoryNeed need = memory_need(c, static_cast<double>(s.n()), detail::material_indices_in_use(s));
   need.extra_ids = static_cast<double>(s.next_id) - static_cast<double>(s.n());
   const std::string problem = memory_problem(need);

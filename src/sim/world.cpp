@@ -172,8 +172,11 @@ void rebuild_derived(WorldState& s) {
     s.shapes.push_back(shape);
   }
   s.body_shapes.clear();
-  for (const BodyState& b : s.bodies)
+  s.body_ghosts.clear();
+  for (const BodyState& b : s.bodies) {
     s.body_shapes.emplace_back(b.def, r_c);
+    s.body_ghosts.push_back(body_ghosts_if_used(b.def, s.settings));
+  }
   build_boundary_table(s.settings, s.boundary_table);
   s.grid.configure(set.width, set.height, h);
 }
@@ -334,6 +337,10 @@ void validate(const WorldConfig& c) {
   need(s.substeps.cfl > 0, "cfl must be > 0");
   need(s.relaxation.iterations >= 1 && s.relaxation.iterations <= 64,
        "relaxation iterations must be 1 to 64");
+  need(s.relaxation.body_boundary == BodyBoundaryModel::kTable || s.relaxation.iterations == 1,
+       "relaxation body_boundary \"ghosts\" needs relaxation iterations 1");
+  need(s.relaxation.body_cohesion >= 0 && s.relaxation.body_cohesion <= 1,
+       "relaxation body_cohesion must be 0 to 1");
   need(s.relaxation.tolerance >= 1 && std::isfinite(s.relaxation.tolerance),
        "relaxation tolerance must be >= 1");
   need(s.relaxation.projection_cell == 0 || (s.relaxation.projection_cell >= kMinProjectionCell &&
@@ -652,9 +659,13 @@ void World::body_bounds(size_t index, Vec2* min, Vec2* max) const {
 size_t World::add_body(const BodyDef& body) {
   detail::validate_body(body);
   WorldState& s = *state_;
+  if (detail::ghost_count_bound(body, s.settings) > static_cast<double>(kMaxParticles))
+    throw std::invalid_argument("body \"" + body.name + "\": its surface needs more than " +
+                                std::to_string(kMaxParticles) + " ghost particles");
   s.bodies.push_back(
       {body, body.position, body.angle, body.linear_velocity, body.angular_velocity});
   s.body_shapes.emplace_back(body, s.collision_radius);
+  s.body_ghosts.push_back(detail::body_ghosts_if_used(body, s.settings));
   detail::remove_particles_inside_body(s, s.bodies.size() - 1);
   detail::rebuild_id_index(s);
   return s.bodies.size() - 1;

@@ -35,6 +35,14 @@ struct BoundaryTable {
   }
 };
 
+// One body's ghost particles in its own frame (body_ghosts.cpp): the rest
+// lattice inside it within h of its surface, and each ghost's kernel sums over
+// the lattice inside it within 2 h, which a fluid neighbour adds to.
+struct BodyGhostLattice {
+  std::vector<Vec2> local;
+  std::vector<float> self_density, self_near_density;
+};
+
 // Per-material solver constants derived from a Material, h and the spacing
 // (the SI-to-solver conversions of docs/MODEL.md section 3).
 struct MaterialConstants {
@@ -206,6 +214,8 @@ struct DerivedConstants {
   bool any_cohesion_shortfall = false;
   std::vector<ObstacleShape> shapes;
   std::vector<BodyShape> body_shapes;  // each body grown by the collision radius
+  // With BodyBoundaryModel::kGhosts, each body's ghost lattice (body_ghosts.cpp).
+  std::vector<BodyGhostLattice> body_ghosts;
   BoundaryTable boundary_table;
   float rest_density = 1, rest_near_density = 1;
   int rest_neighbours = 0;
@@ -294,10 +304,25 @@ struct PaddedParticles {
 // within h - s/2 (-1: none), the distance to its surface, the outward normal
 // there, and the boundary displacement the relaxation gave it. Empty in a
 // world without bodies.
+// With BodyBoundaryModel::kGhosts the ghosts of every body instead
+// (find_body_ghosts): placed in the world and sorted by the fluid's cells,
+// each one's body, its density and near-density, and the impulse the fluid
+// gave it in the last pass.
+struct GhostParticles {
+  NeighbourGrid grid;
+  std::vector<uint32_t> order;
+  std::vector<float> x, y, density, near_density, impulse_x, impulse_y;
+  std::vector<int> body;
+  std::vector<float> scratch;  // for the sort's permutation
+  std::vector<int> body_scratch;
+  size_t size() const { return x.size(); }
+};
 struct BodyBoundary {
   std::vector<int> body;
   std::vector<float> distance, nx, ny, push_x, push_y;
-  bool empty() const { return body.empty(); }
+  bool uses_ghosts = false;
+  GhostParticles ghosts;
+  bool empty() const { return body.empty() && !uses_ghosts; }
 };
 
 // The relaxation's pressures (holding the densities until the pressures
@@ -553,6 +578,9 @@ struct PassPressureArrays {
   // The cohesion's fixed repulsion (cohesion_repulsion), for this pass;
   // null where no pair of materials falls short of full cohesion.
   const RestPairPressures* rest = nullptr;
+  // Each particle's normalisation scale (RelaxationScratch::strength), which
+  // a ghost's pressures take from their particle; null: 1.
+  const float* strength = nullptr;
 };
 // Adds to (dx, dy) the push of the body boundary on particle i, with the
 // pass's pressures, and keeps it in boundary.push_x/y[i] (body_boundary.cpp).
@@ -565,6 +593,28 @@ void add_body_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary&
 void add_boundary_displacement(const NeighbourPassInputs& in, BodyBoundary& boundary, size_t i,
                                const float* x, const float* y, const PassPressureArrays& pressures,
                                float dt2, float* dx, float* dy);
+// The body boundary as ghost particles (BodyBoundaryModel::kGhosts,
+// body_ghosts.cpp): a body's ghost lattice; the ghosts of every body placed,
+// sorted by the fluid's cells and given their densities; a particle's kernel
+// sums over its ghosts; its push from them with the pass's pressures; the
+// impulses its pairs give each ghost; and those impulses applied to the bodies.
+BodyGhostLattice build_body_ghosts(const BodyDef& def, const WorldSettings& set);
+// The lattice where the settings use ghosts, else none.
+BodyGhostLattice body_ghosts_if_used(const BodyDef& def, const WorldSettings& set);
+// At least as many as the ghosts and lattice rows the body's lattice takes
+// to build, before it is built (0 without ghosts): for the memory budget.
+double ghost_count_bound(const BodyDef& def, const WorldSettings& set);
+void find_body_ghosts(const NeighbourPassInputs& in, const BodyEngine& engine,
+                      GhostParticles& ghosts);
+void add_ghost_density(const NeighbourPassInputs& in, const GhostParticles& ghosts, size_t i,
+                       float* rho, float* rho_near);
+Vec2 ghost_displacement(const NeighbourPassInputs& in, const GhostParticles& ghosts, size_t i,
+                        const PassPressureArrays& pressures, float dt2);
+void ghost_reactions(const NeighbourPassInputs& in, GhostParticles& ghosts,
+                     const PassPressureArrays& pressures, float dt2, float dt);
+void apply_ghost_reactions(const GhostParticles& ghosts, const std::vector<BodyState>& bodies,
+                           BodyEngine& engine);
+
 // The domain walls as mirrors (WorldSettings::mirror_walls): the kernel sums
 // of the images of a particle's neighbours added to its density and
 // near-density, and their push (wall_boundary.cpp).
