@@ -283,18 +283,8 @@ TEST(Bodies, MomentumOfParticlesAndBodiesIsConservedInZeroGravity) {
   c.bodies.push_back(box("target", {2.3f, 2.05f}, {0.1f, 0.1f}, 800));
   World w(c);
   auto momentum = [&w] {
-    double px = 0, py = 0, ang = 0;
-    for (size_t i = 0; i < w.particle_count(); ++i) {
-      const double m = w.particle_mass(w.material_index()[i]);
-      px += m * w.vx()[i];
-      py += m * w.vy()[i];
-    }
-    const BodyState& b = w.bodies()[0];
-    const double mass = b.def.density * 4 * b.def.half_extents.x * b.def.half_extents.y;
-    px += mass * b.linear_velocity.x;
-    py += mass * b.linear_velocity.y;
-    ang = b.angular_velocity;
-    return std::array<double, 3>{px, py, ang};
+    const Vec2d p = linear_momentum_with_boxes(w);
+    return std::array<double, 3>{p.x, p.y, w.bodies()[0].angular_velocity};
   };
   const auto before = momentum();
   run_seconds(w, 1.0);  // the blob hits the box off-centre (above its middle)

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "sim/body_engine.hpp"
@@ -63,16 +62,6 @@ std::vector<Vec2> lattice_inside(const BodyState& b, float spacing, float h) {
       if (depth > 0 && depth < 2 * h) out.push_back(b.position + rotate(local, b.angle));
     }
   return out;
-}
-
-// max |a - b| over max |b| over the first n entries.
-double relative_difference(const std::vector<float>& a, const std::vector<float>& b, size_t n) {
-  double diff = 0, scale = 0;
-  for (size_t i = 0; i < n; ++i) {
-    diff = std::max(diff, std::fabs(static_cast<double>(a[i]) - b[i]));
-    scale = std::max(scale, std::fabs(static_cast<double>(b[i])));
-  }
-  return scale > 0 ? diff / scale : diff;
 }
 
 // A 0.2 m box at spacing 0.02 holds a 10 x 10 lattice at s/2, 3s/2, ...
@@ -188,25 +177,14 @@ TEST(BodyGhosts, MomentumOfParticlesAndBodyIsConserved) {
   target.density = 800;
   c.bodies.push_back(target);
   World w(c);
-  auto momentum = [&w] {
-    double px = 0, py = 0;
-    for (size_t i = 0; i < w.particle_count(); ++i) {
-      const double m = w.particle_mass(w.material_index()[i]);
-      px += m * w.vx()[i];
-      py += m * w.vy()[i];
-    }
-    const BodyState& b = w.bodies()[0];
-    const double mass = b.def.density * 4 * b.def.half_extents.x * b.def.half_extents.y;
-    return std::array<double, 2>{px + mass * b.linear_velocity.x, py + mass * b.linear_velocity.y};
-  };
-  const auto before = momentum();
+  const Vec2d before = linear_momentum_with_boxes(w);
   run_seconds(w, 1.0);
   ASSERT_FALSE(w.failed()) << w.failure().reason;
-  const auto after = momentum();
+  const Vec2d after = linear_momentum_with_boxes(w);
   EXPECT_GT(std::fabs(w.bodies()[0].linear_velocity.x), 0.1f) << "the blob hit the box";
   // Float rounding of the pair sums: a part in a thousand of the blob's.
-  EXPECT_NEAR(after[0], before[0], 1e-3 * std::fabs(before[0]));
-  EXPECT_NEAR(after[1], before[1], 1e-3 * std::fabs(before[0]));
+  EXPECT_NEAR(after.x, before.x, 1e-3 * std::fabs(before.x));
+  EXPECT_NEAR(after.y, before.y, 1e-3 * std::fabs(before.x));
 }
 
 TEST(BodyGhosts, SameBitsForAnyThreadCount) {

@@ -12,16 +12,6 @@
 namespace ooze::test {
 namespace {
 
-// max |a - b| over max |b|: the difference relative to the largest value.
-double relative_difference(const std::vector<float>& a, const std::vector<float>& b, size_t n) {
-  double diff = 0, scale = 0;
-  for (size_t i = 0; i < n; ++i) {
-    diff = std::max(diff, std::fabs(static_cast<double>(a[i]) - b[i]));
-    scale = std::max(scale, std::fabs(static_cast<double>(b[i])));
-  }
-  return scale > 0 ? diff / scale : diff;
-}
-
 // A world in motion, stopped at the start of a substep: sorted, forces and
 // prediction applied, as the passes see it.
 World world_in_motion(const std::string& scene, int steps,

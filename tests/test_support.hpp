@@ -1,6 +1,7 @@
 // Small helpers shared by the solver tests: worlds built in code.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -11,6 +12,10 @@
 #include "ooze/world.hpp"
 
 namespace ooze::test {
+
+struct Vec2d {
+  double x = 0, y = 0;
+};
 
 inline int material_index(const std::string& name) {
   const auto& mats = builtin_materials();
@@ -73,6 +78,36 @@ inline World saved_and_loaded(const World& w) {
   std::stringstream file;
   w.save(file);
   return World::load(file);
+}
+
+// max |a - b| over max |b| over the first n entries: the difference relative
+// to the largest value.
+inline double relative_difference(const std::vector<float>& a, const std::vector<float>& b,
+                                  size_t n) {
+  double diff = 0, scale = 0;
+  for (size_t i = 0; i < n; ++i) {
+    diff = std::max(diff, std::fabs(static_cast<double>(a[i]) - b[i]));
+    scale = std::max(scale, std::fabs(static_cast<double>(b[i])));
+  }
+  return scale > 0 ? diff / scale : diff;
+}
+
+// The particles' momentum plus that of the world's bodies, all boxes (kg m/s
+// per metre of depth; NaN where a body is not a box).
+inline Vec2d linear_momentum_with_boxes(const World& w) {
+  Vec2d p;
+  for (size_t i = 0; i < w.particle_count(); ++i) {
+    const double m = w.particle_mass(w.material_index()[i]);
+    p.x += m * w.vx()[i];
+    p.y += m * w.vy()[i];
+  }
+  for (const BodyState& b : w.bodies()) {
+    if (b.def.shape != BodyDef::Shape::kBox) return {NAN, NAN};  // boxes' masses only
+    const double mass = b.def.density * 4.0 * b.def.half_extents.x * b.def.half_extents.y;
+    p.x += mass * b.linear_velocity.x;
+    p.y += mass * b.linear_velocity.y;
+  }
+  return p;
 }
 
 // Centre of mass of one material's particles.

@@ -112,23 +112,16 @@ void apply_boundary_reactions(const Particles& p, const DerivedConstants& derive
                               BodyEngine& engine, float dt) {
   if (bodies.empty() || boundary.empty()) return;
   if (boundary.uses_ghosts) return apply_ghost_reactions(boundary.ghosts, bodies, engine);
-  std::vector<b2Vec2> impulse(bodies.size(), b2Vec2(0, 0));
-  std::vector<float> angular(bodies.size(), 0.0f);
+  BodyImpulses impulses(bodies.size());
   const float inv_dt = 1.0f / dt;
   for (size_t i = 0; i < p.size(); ++i) {
     const int k = boundary.body[i];
     if (k < 0) continue;
     const float mass = derived.mc[p.material[i]].mass;
-    const b2Vec2 j(-mass * boundary.push_x[i] * inv_dt, -mass * boundary.push_y[i] * inv_dt);
-    const b2Vec2 center = engine.body(k)->GetWorldCenter();
-    impulse[k] += j;
-    angular[k] += (p.x[i] - center.x) * j.y - (p.y[i] - center.y) * j.x;
+    impulses.add(engine, static_cast<size_t>(k), p.x[i], p.y[i],
+                 b2Vec2(-mass * boundary.push_x[i] * inv_dt, -mass * boundary.push_y[i] * inv_dt));
   }
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    if (!bodies[k].def.dynamic) continue;
-    engine.body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
-    engine.body(k)->ApplyAngularImpulse(angular[k], true);
-  }
+  impulses.apply(bodies, engine);
 }
 
 // What a particle's density counts from a body near it: the body's side of

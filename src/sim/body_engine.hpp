@@ -33,4 +33,28 @@ class BodyEngine {
   std::vector<b2Body*> bodies_;
 };
 
+// The impulses a pass gives the bodies, summed per body in the order they
+// are added (so the same for any thread count), then applied to the dynamic
+// ones: each at a point, as a linear impulse at the centre and its torque.
+class BodyImpulses {
+ public:
+  explicit BodyImpulses(size_t bodies) : linear_(bodies, b2Vec2(0, 0)), angular_(bodies, 0.0f) {}
+  void add(const BodyEngine& engine, size_t k, float x, float y, b2Vec2 j) {
+    const b2Vec2 center = engine.body(k)->GetWorldCenter();
+    linear_[k] += j;
+    angular_[k] += (x - center.x) * j.y - (y - center.y) * j.x;
+  }
+  void apply(const std::vector<BodyState>& bodies, BodyEngine& engine) const {
+    for (size_t k = 0; k < bodies.size(); ++k) {
+      if (!bodies[k].def.dynamic) continue;
+      engine.body(k)->ApplyLinearImpulseToCenter(linear_[k], true);
+      engine.body(k)->ApplyAngularImpulse(angular_[k], true);
+    }
+  }
+
+ private:
+  std::vector<b2Vec2> linear_;
+  std::vector<float> angular_;
+};
+
 }  // namespace ooze::detail

@@ -346,20 +346,11 @@ void ghost_reactions(const NeighbourPassInputs& in, GhostParticles& ghosts,
 
 void apply_ghost_reactions(const GhostParticles& ghosts, const std::vector<BodyState>& bodies,
                            BodyEngine& engine) {
-  std::vector<b2Vec2> impulse(bodies.size(), b2Vec2(0, 0));
-  std::vector<float> angular(bodies.size(), 0.0f);
-  for (size_t g = 0; g < ghosts.size(); ++g) {
-    const int k = ghosts.body[g];
-    const b2Vec2 j(ghosts.impulse_x[g], ghosts.impulse_y[g]);
-    const b2Vec2 center = engine.body(k)->GetWorldCenter();
-    impulse[k] += j;
-    angular[k] += (ghosts.x[g] - center.x) * j.y - (ghosts.y[g] - center.y) * j.x;
-  }
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    if (!bodies[k].def.dynamic) continue;
-    engine.body(k)->ApplyLinearImpulseToCenter(impulse[k], true);
-    engine.body(k)->ApplyAngularImpulse(angular[k], true);
-  }
+  BodyImpulses impulses(bodies.size());
+  for (size_t g = 0; g < ghosts.size(); ++g)
+    impulses.add(engine, static_cast<size_t>(ghosts.body[g]), ghosts.x[g], ghosts.y[g],
+                 b2Vec2(ghosts.impulse_x[g], ghosts.impulse_y[g]));
+  impulses.apply(bodies, engine);
 }
 
 }  // namespace ooze::detail
