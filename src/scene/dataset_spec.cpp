@@ -31,6 +31,9 @@ const char* split_name(Split split) {
 
 namespace {
 
+// The most steps between two saved frames (DatasetSpec::write_every).
+constexpr int kMaxStepsBetweenFrames = 1000000;
+
 using scene_impl::IssueLog;
 using scene_impl::Json;
 using scene_impl::ObjectReader;
@@ -241,6 +244,14 @@ void SpecReader::read_trajectory(ObjectReader& top, DatasetSpec& spec) {
   if (!dt) return;
   const double step = spec.base.config.settings.time_step;
   const double steps = std::round(*dt / step);
+  // write_every is an int: a frame at most kMaxStepsBetweenFrames steps after the last.
+  if (steps > kMaxStepsBetweenFrames) {
+    log_.at_value(o.path("dt"), "must be at most " + std::to_string(kMaxStepsBetweenFrames) +
+                                    " of the scene's time steps (" +
+                                    scene_impl::format_number(step) + " s), got " +
+                                    scene_impl::format_number(*dt));
+    return;
+  }
   if (steps < 1 || std::fabs(steps * step - *dt) > 1e-6 * *dt) {
     log_.at_value(o.path("dt"), "must be a whole number of the scene's time steps (" +
                                     scene_impl::format_number(step) + " s), got " +

@@ -39,6 +39,17 @@ def test_spec_problems_name_file_line_and_key(tmp_path):
     assert "time steps" in issues["trajectory.dt"].message
 
 
+def test_a_dt_of_more_steps_than_a_frame_may_span_is_refused_at_its_key(tmp_path):
+    bad = small_spec()
+    bad["trajectory"]["dt"] = 1e20  # 6e21 steps of 1/60 s: past any int
+    path = write_spec(tmp_path / "bad.json", bad)
+    with pytest.raises(ooze.SceneError) as caught:
+        ooze.DatasetSpec.load(str(path))
+    issues = {i.path: i for i in caught.value.issues}
+    assert set(issues) == {"trajectory.dt"}
+    assert "at most 1000000 of the scene's time steps" in issues["trajectory.dt"].message
+
+
 def test_a_spec_with_sources_or_drains_is_refused_with_the_reason(tmp_path):
     for key in ("sources", "drains"):
         scene = {"domain": {"width": 1, "height": 0.8}, "spacing": 0.025, key: []}
